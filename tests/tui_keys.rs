@@ -431,3 +431,35 @@ fn every_screen_renders_at_every_size_without_panicking() {
         let _ = render(&app, w, h, &home);
     }
 }
+
+#[test]
+fn a_wake_session_opens_on_its_wake_and_v_f_jk_move_through_it() {
+    use wingbeat::tui::canvas::Projection;
+    let home = Home::with_wake();
+    let mut app = home.app();
+    app.open_results(home.session_dir(WAKE), WAKE);
+    let r = &app.results[0];
+    assert_eq!(r.view, wingbeat::tui::screens::results::WAKE);
+    assert_eq!(r.wake_case_count(), 1, "one stored case (wake-0)");
+    let cases = r.wake.as_ref().unwrap().as_ref().unwrap();
+    let markers: usize = cases[0].filaments.iter().map(|f| f.points.len()).sum();
+    assert_eq!(markers, cases[0].markers, "every marker is on a filament");
+    assert_eq!(cases[0].fields.len(), 2, "one plane at two snapshot phases");
+    type_str(&mut app, "v");
+    assert_eq!(app.results[0].wake_projection, Projection::Top);
+    type_str(&mut app, "vv");
+    assert_eq!(app.results[0].wake_projection, Projection::Side);
+    type_str(&mut app, "f");
+    assert_eq!(app.results[0].wake_plane, 1);
+    type_str(&mut app, "f");
+    assert_eq!(app.results[0].wake_plane, 0, "planes wrap around");
+    type_str(&mut app, "j");
+    assert_eq!(app.results[0].wake_case, 0, "a single case stays selected");
+    // An optimisation session has no wake: the view says so and reads nothing.
+    let home = Home::with_fixtures();
+    let mut app = home.app();
+    app.open_results(home.session_dir(FINISHED), FINISHED);
+    type_str(&mut app, "6");
+    assert_eq!(app.results[0].wake_case_count(), 0);
+    assert!(matches!(app.results[0].wake, Some(Ok(ref c)) if c.is_empty()));
+}

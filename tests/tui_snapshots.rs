@@ -6,7 +6,7 @@ mod tui_support;
 
 use crossterm::event::KeyCode;
 use tui_support::*;
-use wingbeat::tui::{App, JobEvent, Tab};
+use wingbeat::tui::{App, Clock, JobEvent, Tab, Theme};
 
 const SIZES: [(u16, u16); 2] = [(80, 24), (120, 40)];
 
@@ -147,6 +147,27 @@ fn results_views_of_a_sweep() {
     snap("sweep_elevation_band", &home, &app);
     type_str(&mut app, "3]]");
     snap("sweep_envelopes_point3", &home, &app);
+}
+
+#[test]
+fn results_wake_views() {
+    let home = Home::with_wake();
+    let mut app = open(&home, WAKE);
+    snap("wake_side", &home, &app);
+    type_str(&mut app, "v");
+    snap("wake_top", &home, &app);
+    type_str(&mut app, "v");
+    snap("wake_front", &home, &app);
+    type_str(&mut app, "f");
+    snap("wake_front_second_plane", &home, &app);
+    type_str(&mut app, "1");
+    snap("wake_session_solutions", &home, &app);
+    let plain = {
+        let mut a = App::new(home.root(), Clock::Fixed(now()), Theme::plain());
+        a.open_results(home.session_dir(WAKE), WAKE);
+        a
+    };
+    snap("wake_side_no_color", &home, &plain);
 }
 
 #[test]

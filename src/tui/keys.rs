@@ -26,6 +26,8 @@ pub enum Context {
     Histories,
     /// The sweep charts of a results view.
     Sweep,
+    /// The wake view of a results view.
+    Wake,
     /// Typing a list filter.
     Filter,
     /// The launch form.
@@ -53,6 +55,7 @@ impl Context {
             Context::Solutions => "Results: solutions",
             Context::Histories => "Results: time histories",
             Context::Sweep => "Results: sweep charts",
+            Context::Wake => "Results: wake",
             Context::Filter => "Filtering a list",
             Context::Launch => "Launch form",
             Context::Export => "Export dialog",
@@ -120,6 +123,10 @@ pub enum Action {
     ToggleChart,
     /// Cycle the envelope band (1, 3, 5 %).
     CycleBand,
+    /// Cycle the view of a 3-D picture (side, top, front).
+    CycleProjection,
+    /// Next field plane of the wake.
+    NextPlane,
     /// Previous sweep point.
     PrevPoint,
     /// Next sweep point.
@@ -264,8 +271,8 @@ pub static KEYS: &[Binding] = &[
     b!(&[Key::Up, Key::Ch('k')], "↑↓/jk", "move", "move the selection", Action::Up, &[C::Help], false),
     b!(&[Key::Down, Key::Ch('j')], "j", "down", "scroll down", Action::Down, &[C::Help], false),
     // Lists.
-    b!(&[Key::Up, Key::Ch('k')], "↑↓/jk", "move", "move the selection up / down (signal, chart)", Action::Up, &[C::List, C::Histories, C::Sweep], true),
-    b!(&[Key::Down, Key::Ch('j')], "j/↓", "down", "move the selection down", Action::Down, &[C::List, C::Histories, C::Sweep], false),
+    b!(&[Key::Up, Key::Ch('k')], "↑↓/jk", "move", "move the selection up / down (signal, chart, wake case)", Action::Up, &[C::List, C::Histories, C::Sweep, C::Wake], true),
+    b!(&[Key::Down, Key::Ch('j')], "j/↓", "down", "move the selection down", Action::Down, &[C::List, C::Histories, C::Sweep, C::Wake], false),
     b!(&[Key::PageUp], "PgUp", "page up", "one page up", Action::PageUp, &[C::List], false),
     b!(&[Key::PageDown], "PgDn", "page down", "one page down", Action::PageDown, &[C::List], false),
     b!(&[Key::Home, Key::Ch('g')], "g/Home", "top", "first row", Action::Top, &[C::List], false),
@@ -289,15 +296,17 @@ pub static KEYS: &[Binding] = &[
     b!(&[Key::Ch('3')], "3", "envelopes", "envelopes", Action::View(2), &[C::Results], false),
     b!(&[Key::Ch('4')], "4", "histories", "time histories of the selected solution", Action::View(3), &[C::Results], false),
     b!(&[Key::Ch('5')], "5", "sweep", "sweep charts", Action::View(4), &[C::Results], false),
-    b!(&[Key::Ch('6')], "6", "wake", "wake", Action::View(5), &[C::Results], false),
+    b!(&[Key::Ch('6')], "6", "wake", "wake markers and vorticity heat map", Action::View(5), &[C::Results], false),
     b!(&[Key::Enter], "Enter", "histories", "time histories of the selected solution", Action::Open, &[C::Solutions], true),
     b!(&[Key::Ch('a')], "a", "rejected", "show / hide rejected end points", Action::ToggleRejected, &[C::Solutions], false),
     b!(&[Key::Ch('c')], "c", "chart", "sparklines ↔ full line chart of the selected signal", Action::ToggleChart, &[C::Histories], true),
     b!(&[Key::Ch('b')], "b", "band", "envelope band 1 / 3 / 5 %", Action::CycleBand, &[C::Sweep], true),
+    b!(&[Key::Ch('v')], "v", "view", "markers from the side / top / front", Action::CycleProjection, &[C::Wake], true),
+    b!(&[Key::Ch('f')], "f", "plane", "next field plane of the heat map", Action::NextPlane, &[C::Wake], true),
     b!(&[Key::Ch('['), Key::Ch('p')], "[ ]", "point", "previous / next sweep point", Action::PrevPoint, &[C::Results], true),
     b!(&[Key::Ch(']'), Key::Ch('N')], "]", "next point", "next sweep point", Action::NextPoint, &[C::Results], false),
     b!(&[Key::Ch('w')], "w", "close tab", "close this results tab", Action::CloseTab, &[C::Results], false),
-    b!(&[Key::Ch('e')], "e", "export", "export solutions, kinematics or forces", Action::Export, &[C::Results, C::Sessions, C::Jobs], true),
+    b!(&[Key::Ch('e')], "e", "export", "export solutions, kinematics, forces, tables, wake or field", Action::Export, &[C::Results, C::Sessions, C::Jobs], true),
     // Everywhere.
     b!(&[Key::Tab], "Tab", "tab", "next tab (Shift-Tab: previous)", Action::NextTab, &[C::Global], true),
     b!(&[Key::BackTab], "S-Tab", "prev tab", "previous tab", Action::PrevTab, &[C::Global], false),

@@ -12,6 +12,8 @@
 //! | [`keys`] | the key table: dispatch, status bar and `?` help all read it |
 //! | [`app`] / `app_modal` | state and key handling; effects instead of side effects |
 //! | [`store`] | reading sessions, results and stored histories (no physics) |
+//! | [`wake_data`] | reading a session's stored wakes and field planes |
+//! | [`canvas`] | projections and equal-scale bounds for Braille pictures |
 //! | [`table`] | list component: selection, scrolling, `/` filter, sort |
 //! | [`screens`] | Presets, launch form, Jobs, Sessions, results views, export |
 //! | [`ui`] | frame layout, tab bar, status bar, overlays, "terminal too small" |
@@ -29,6 +31,7 @@
 pub mod app;
 mod app_actions;
 mod app_modal;
+pub mod canvas;
 pub mod event;
 pub mod fmt;
 pub mod keys;
@@ -40,6 +43,7 @@ pub mod table;
 pub mod terminal;
 pub mod theme;
 pub mod ui;
+pub mod wake_data;
 
 pub use app::{App, Effect, JobEvent, Tab};
 pub use store::Clock;

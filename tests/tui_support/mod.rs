@@ -25,6 +25,9 @@ pub const RUNNING: &str = "20260301-113000-min-power-cruise-cccc";
 /// A job whose worker died.
 pub const INTERRUPTED: &str = "20260301-090000-min-power-cruise-dddd";
 
+/// A finished wake study (real, small wake of the Table 4 wingbeat).
+pub const WAKE: &str = "20260301-080000-wake-convergence-eeee";
+
 /// A pid above any Linux `pid_max`: never alive.
 pub const DEAD_PID: u32 = 9_999_999;
 
@@ -55,6 +58,13 @@ impl Home {
         h.sweep();
         h.running();
         h.interrupted();
+        h
+    }
+
+    /// Only the wake session.
+    pub fn with_wake() -> Home {
+        let h = Home::empty();
+        h.wake();
         h
     }
 
@@ -183,6 +193,47 @@ impl Home {
         for s in ["0.1", "0.2", "0.3"] {
             self.write(id, &format!("histories-{s}"), &histories(64));
         }
+    }
+
+    /// A finished wake study: the free wake of the Table 4 wingbeat (the
+    /// `wake-convergence` preset's kinematics) simulated by the library at
+    /// a small resolution, stored as the worker stores it.
+    pub fn wake(&self) {
+        let id = WAKE;
+        self.manifest(
+            id,
+            "wake of cruise",
+            "wake-convergence",
+            "finished",
+            "2026-03-01T08:00:00Z",
+            Some("2026-03-01T08:00:01Z"),
+            Some("2026-03-01T08:00:03Z"),
+            Some(DEAD_PID),
+            json!([]),
+        );
+        let mut spec = wingbeat::preset::wake::load("wake-convergence").unwrap();
+        spec.convergence.clear();
+        for (k, v) in [
+            ("wake.control_points", "4"),
+            ("wake.releases_per_beat", "10"),
+            ("wake.steps_per_beat", "40"),
+            ("wake.beats", "2"),
+        ] {
+            spec.set(k, v).unwrap();
+        }
+        let bird = wingbeat::preset::bird::load(&spec.bird).unwrap();
+        let cases = spec.direct_cases(&bird, &|_, _| {}).unwrap();
+        for (i, c) in cases.iter().enumerate() {
+            let (wake, field) = wingbeat::study::wake_study::wake_result_names(i);
+            self.write(id, &wake, &serde_json::to_value(&c.wake).unwrap());
+            self.write(id, &field, &serde_json::to_value(&c.fields).unwrap());
+        }
+        let (tables, summary) = wingbeat::study::wake_study::wake_tables(&cases);
+        let mut doc = results("min-power-cruise", id, vec![], summary);
+        doc["study"] = json!("wake-convergence");
+        doc["tables"] = serde_json::to_value(tables).unwrap();
+        doc["wake"] = serde_json::to_value(&spec).unwrap();
+        self.write(id, "results", &doc);
     }
 
     /// A finished speed sweep of four points (0, 4, 8, 12 m/s).

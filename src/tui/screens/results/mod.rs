@@ -1,19 +1,22 @@
 //! The results view of one session, also while its job still runs:
-//! solutions, families, envelopes, time histories, sweep charts and (later)
-//! the wake. One view per opened session, shown as its own tab.
+//! solutions, families, envelopes, time histories, sweep charts and the
+//! wake (markers and a vorticity heat map, for sessions that hold one). One view per opened session, shown as its own tab.
 
 mod histories;
 mod solutions;
 mod sweep;
 mod tables;
 mod view;
+mod wake;
 
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
 
+use crate::tui::canvas::Projection;
 use crate::tui::keys::{Action, Context};
 use crate::tui::store::{Histories, SessionData};
 use crate::tui::table::{ListState, Move};
+use crate::tui::wake_data::{self, WakeCase};
 
 pub use histories::SIGNALS;
 pub use solutions::SolRow;
@@ -30,6 +33,9 @@ pub const VIEWS: [&str; 6] = [
 
 /// Index of the time-histories view.
 pub const HISTORIES: usize = 3;
+
+/// Index of the wake view.
+pub const WAKE: usize = 5;
 
 /// State of one session's results view.
 #[derive(Debug, Clone)]
@@ -62,6 +68,14 @@ pub struct ResultsScreen {
     pub sweep_chart: usize,
     /// Envelope band of the sweep charts (0: 1 %, 1: 3 %, 2: 5 %).
     pub band: usize,
+    /// The stored wakes, once the wake view was opened (empty: none).
+    pub wake: Option<Result<Vec<WakeCase>, String>>,
+    /// Selected wake case.
+    pub wake_case: usize,
+    /// View of the wake markers.
+    pub wake_projection: Projection,
+    /// Selected field plane of the wake case.
+    pub wake_plane: usize,
 }
 
 impl ResultsScreen {
@@ -82,8 +96,15 @@ impl ResultsScreen {
             chart: false,
             sweep_chart: 0,
             band: 2,
+            wake: None,
+            wake_case: 0,
+            wake_projection: Projection::Side,
+            wake_plane: 0,
         };
         s.rebuild_rows();
+        if s.results().is_some_and(|r| r.wake.is_some()) {
+            s.set_view(WAKE);
+        }
         s
     }
 
@@ -110,6 +131,10 @@ impl ResultsScreen {
             (slot, fresh) => {
                 *slot = fresh;
                 self.histories = None;
+                self.wake = None;
+                if self.view == WAKE {
+                    self.ensure_wake();
+                }
                 self.rebuild_rows();
                 if let Some(k) = keep {
                     self.list.select_key(&self.rows, &k, solutions::key);
@@ -192,6 +217,37 @@ impl ResultsScreen {
         self.histories = Some((id, loaded));
     }
 
+    /// Reads the session's stored wakes if not read yet (only once results
+    /// exist: a wake study writes its wakes before its results).
+    pub fn ensure_wake(&mut self) {
+        if self.wake.is_some() {
+            return;
+        }
+        let Ok(d) = &self.data else {
+            return;
+        };
+        if d.results.is_some() {
+            self.wake = Some(wake_data::load(&d.session, d.results.as_ref()));
+        }
+    }
+
+    /// Number of stored wake cases (0 until read).
+    pub fn wake_case_count(&self) -> usize {
+        self.wake
+            .as_ref()
+            .and_then(|w| w.as_ref().ok())
+            .map_or(0, Vec::len)
+    }
+
+    /// Number of field planes of the selected wake case.
+    fn wake_plane_count(&self) -> usize {
+        self.wake
+            .as_ref()
+            .and_then(|w| w.as_ref().ok())
+            .and_then(|c| c.get(self.wake_case))
+            .map_or(0, |c| c.fields.len())
+    }
+
     /// The key-table contexts of the current sub-view, most specific first.
     pub fn contexts(&self) -> Vec<Context> {
         if self.results().is_none() {
@@ -207,6 +263,7 @@ impl ResultsScreen {
             1 => vec![Context::Results, Context::List, Context::Global],
             3 => vec![Context::Histories, Context::Results, Context::Global],
             4 => vec![Context::Sweep, Context::Results, Context::Global],
+            WAKE => vec![Context::Wake, Context::Results, Context::Global],
             _ => vec![Context::Results, Context::Global],
         }
     }
@@ -221,6 +278,9 @@ impl ResultsScreen {
         self.view = v.min(VIEWS.len() - 1);
         if self.view == HISTORIES {
             self.ensure_histories();
+        }
+        if self.view == WAKE {
+            self.ensure_wake();
         }
     }
 
@@ -247,6 +307,11 @@ impl ResultsScreen {
             }
             Action::ToggleChart => self.chart = !self.chart,
             Action::CycleBand => self.band = (self.band + 1) % 3,
+            Action::CycleProjection => self.wake_projection = self.wake_projection.next(),
+            Action::NextPlane => {
+                let n = self.wake_plane_count().max(1);
+                self.wake_plane = (self.wake_plane + 1) % n;
+            }
             Action::PrevPoint => {
                 self.point = self.point.saturating_sub(1);
                 self.families = ListState::default();
@@ -276,6 +341,10 @@ impl ResultsScreen {
             }
             3 => self.signal = step_index(self.signal, SIGNALS.len(), m),
             4 => self.sweep_chart = step_index(self.sweep_chart, sweep::chart_count(self), m),
+            WAKE => {
+                self.wake_case = step_index(self.wake_case, self.wake_case_count(), m);
+                self.wake_plane = 0;
+            }
             _ => {}
         }
     }

@@ -147,7 +147,13 @@ pub fn render(s: &ResultsScreen, frame: &mut Frame, area: Rect, theme: &Theme) {
         &columns(),
         &s.rows,
         &s.list,
-        "no converged, feasible minimum was found at any point",
+        if s.results()
+            .is_some_and(|r| r.points.is_empty() && r.wake.is_some())
+        {
+            "no optimisation in this wake study (its wingbeat is given): see 6 Wake"
+        } else {
+            "no converged, feasible minimum was found at any point"
+        },
         |row| {
             if row.rejected {
                 Some(theme.dim())

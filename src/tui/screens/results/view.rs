@@ -1,12 +1,12 @@
 //! The frame of a results view: session header, sub-view tabs, the
-//! progress panel while no results exist yet, and the empty wake view.
+//! progress panel while no results exist yet; each sub-view draws itself.
 
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Gauge, Paragraph, Wrap};
 use ratatui::Frame;
 
-use super::{histories, solutions, sweep, tables, ResultsScreen, VIEWS};
+use super::{histories, solutions, sweep, tables, wake, ResultsScreen, VIEWS, WAKE};
 use crate::session::Status;
 use crate::tui::fmt::truncate;
 use crate::tui::store::SessionData;
@@ -46,10 +46,6 @@ pub fn render(s: &ResultsScreen, frame: &mut Frame, area: Rect, theme: &Theme) {
         spans.push(Span::raw("  "));
     }
     frame.render_widget(Paragraph::new(Line::from(spans)), tabs);
-    if s.view == 5 {
-        wake(frame, body, theme);
-        return;
-    }
     if data.results.is_none() {
         progress_panel(data, frame, body, theme);
         return;
@@ -59,6 +55,7 @@ pub fn render(s: &ResultsScreen, frame: &mut Frame, area: Rect, theme: &Theme) {
         1 => tables::render_families(s, frame, body, theme),
         2 => tables::render_envelopes(s, frame, body, theme),
         3 => histories::render(s, frame, body, theme),
+        WAKE => wake::render(s, frame, body, theme),
         _ => sweep::render(s, frame, body, theme),
     }
 }
@@ -155,25 +152,4 @@ fn progress_panel(d: &SessionData, frame: &mut Frame, area: Rect, theme: &Theme)
         lines.push(Line::styled(format!("message: {msg}"), theme.dim()));
     }
     frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: true }), text);
-}
-
-fn wake(frame: &mut Frame, area: Rect, theme: &Theme) {
-    let block = Block::default()
-        .borders(Borders::ALL)
-        .title(" Wake ")
-        .border_style(theme.accent());
-    frame.render_widget(
-        Paragraph::new(vec![
-            Line::raw(""),
-            Line::styled("no wake in this session", theme.header()),
-            Line::raw(""),
-            Line::styled(
-                "Wake views (vortex markers in Braille, vorticity heat map) come with the wake studies; this session holds an optimisation only.",
-                theme.dim(),
-            ),
-        ])
-        .block(block)
-        .wrap(Wrap { trim: true }),
-        area,
-    );
 }
