@@ -48,7 +48,8 @@ fn filter_narrows_and_enter_keeps_the_first_match() {
     assert_eq!(app.presets.selected().unwrap().name, "cruise-speed-sweep");
     type_str(&mut app, "/min-po");
     assert_eq!(app.contexts(), [Context::Filter]);
-    assert_eq!(app.presets.list.visible().len(), 1);
+    // min-power-cruise and the wake study built on it.
+    assert_eq!(app.presets.list.visible().len(), 2);
     // While filtering, letters are text: `q` does not quit.
     type_str(&mut app, "w");
     assert!(!app.quit);
@@ -62,7 +63,8 @@ fn filter_narrows_and_enter_keeps_the_first_match() {
     assert!(app.presets.list.filter.is_empty());
     assert_eq!(
         app.presets.list.visible().len(),
-        wingbeat::preset::study::BUILT_IN.len()
+        wingbeat::preset::any::list().len(),
+        "every preset of every kind is listed"
     );
 }
 

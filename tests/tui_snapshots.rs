@@ -49,6 +49,29 @@ fn presets_and_filter() {
 }
 
 #[test]
+fn scan_and_wake_presets_and_their_launch_forms() {
+    let home = Home::empty();
+    let mut app = at_tab(&home, Tab::Presets);
+    type_str(&mut app, "/pronation");
+    press(&mut app, KeyCode::Enter);
+    snap("presets_scan", &home, &app);
+    type_str(&mut app, "r");
+    snap("launch_form_scan", &home, &app);
+    press(&mut app, KeyCode::Esc);
+    press(&mut app, KeyCode::Esc);
+    type_str(&mut app, "/wake-min");
+    press(&mut app, KeyCode::Enter);
+    snap("presets_wake", &home, &app);
+    type_str(&mut app, "r");
+    // wake.beats = 0 is refused in its field.
+    for _ in 0..4 {
+        press(&mut app, KeyCode::Down);
+    }
+    type_str(&mut app, "0");
+    snap("launch_form_wake_error", &home, &app);
+}
+
+#[test]
 fn launch_form_and_its_errors() {
     let home = Home::empty();
     let mut app = home.app();

@@ -54,35 +54,7 @@ pub struct RunArgs {
     pub worker: bool,
 }
 
-/// Any study kind `wingbeat run` can run.
-pub enum AnyStudy {
-    /// An optimisation study (multi-start SQP at sweep points).
-    Optimise(StudySpec),
-    /// A wake study.
-    Wake(crate::study::wake_study::WakeStudySpec),
-    /// A scan of the model at fixed kinematics.
-    Scan(crate::study::scan::ScanSpec),
-}
-
-impl AnyStudy {
-    /// The study's name.
-    pub fn name(&self) -> &str {
-        match self {
-            AnyStudy::Optimise(s) => &s.name,
-            AnyStudy::Wake(s) => &s.name,
-            AnyStudy::Scan(s) => &s.name,
-        }
-    }
-
-    /// The study's bird.
-    pub fn bird(&self) -> &str {
-        match self {
-            AnyStudy::Optimise(s) => &s.bird,
-            AnyStudy::Wake(s) => &s.bird,
-            AnyStudy::Scan(s) => &s.bird,
-        }
-    }
-}
+pub use crate::preset::any::AnyStudy;
 
 /// Build any study from its preset, `--bird` and every `--set`, in order.
 pub fn build_any(
@@ -90,41 +62,14 @@ pub fn build_any(
     bird: Option<&str>,
     sets: &[String],
 ) -> CliResult<(AnyStudy, Vec<Override>)> {
-    if preset::scan::is_scan(study) {
-        let (spec, overrides) = preset::scan::build(study, bird, sets).map_err(|e| match e {
-            preset::study::BuildError::Preset(p) => CliError::from(p),
-            preset::study::BuildError::Set(m) => CliError::BadInput(m),
-        })?;
-        return Ok((AnyStudy::Scan(spec), overrides));
+    preset::any::build(study, bird, sets).map_err(build_error)
+}
+
+fn build_error(e: preset::study::BuildError) -> CliError {
+    match e {
+        preset::study::BuildError::Preset(p) => CliError::from(p),
+        preset::study::BuildError::Set(m) => CliError::BadInput(m),
     }
-    if !preset::wake::is_wake(study) {
-        let (spec, overrides) = build_spec(study, bird, sets)?;
-        return Ok((AnyStudy::Optimise(spec), overrides));
-    }
-    let mut spec = preset::wake::load(study)?;
-    let mut overrides = Vec::new();
-    if let Some(b) = bird {
-        overrides.push(Override {
-            key: "bird".into(),
-            value: b.into(),
-        });
-    }
-    for kv in sets {
-        let (key, value) = kv
-            .split_once('=')
-            .ok_or_else(|| CliError::BadInput(format!("--set {kv}: expected KEY=VALUE")))?;
-        overrides.push(Override {
-            key: key.trim().into(),
-            value: value.trim().into(),
-        });
-    }
-    for o in &overrides {
-        spec.set(&o.key, &o.value).map_err(CliError::BadInput)?;
-    }
-    if let crate::study::wake_study::WakeSource::Optimise { study, sets } = &spec.source {
-        build_spec(study, None, sets)?;
-    }
-    Ok((AnyStudy::Wake(spec), overrides))
 }
 
 /// Build the study from the preset, `--bird` and every `--set`, in order.
@@ -133,10 +78,7 @@ pub fn build_spec(
     bird: Option<&str>,
     sets: &[String],
 ) -> CliResult<(StudySpec, Vec<Override>)> {
-    preset::study::build(study, bird, sets).map_err(|e| match e {
-        preset::study::BuildError::Preset(p) => CliError::from(p),
-        preset::study::BuildError::Set(m) => CliError::BadInput(m),
-    })
+    preset::study::build(study, bird, sets).map_err(build_error)
 }
 
 /// Session-backed checkpoints.

@@ -1,5 +1,7 @@
-//! Reading and validating presets (TOML, serde): birds, optimisation studies and scans.
+//! Reading and validating presets (TOML, serde): birds, optimisation studies,
+//! scans and wake studies, and building any of them with overrides ([`any`]).
 
+pub mod any;
 pub mod bird;
 pub mod error;
 pub mod scan;

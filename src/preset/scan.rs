@@ -222,28 +222,10 @@ pub fn build(
     bird: Option<&str>,
     sets: &[String],
 ) -> Result<(ScanSpec, Vec<crate::session::Override>), BuildError> {
-    use crate::session::Override;
     let mut spec = load(name)?;
-    let mut overrides = Vec::new();
-    if let Some(b) = bird {
-        overrides.push(Override {
-            key: "bird".into(),
-            value: b.into(),
-        });
-    }
-    for s in sets {
-        let (key, value) = s.split_once('=').ok_or_else(|| {
-            let keys: Vec<String> = spec.set_keys().into_iter().map(|(k, _)| k).collect();
-            BuildError::Set(format!(
-                "--set {s}: expected KEY=VALUE; valid keys: {}",
-                keys.join(", ")
-            ))
-        })?;
-        overrides.push(Override {
-            key: key.trim().into(),
-            value: value.trim().into(),
-        });
-    }
+    let overrides = super::any::parse_overrides(bird, sets, || {
+        spec.set_keys().into_iter().map(|(k, _)| k).collect()
+    })?;
     for o in &overrides {
         spec.set(&o.key, &o.value).map_err(BuildError::Set)?;
     }

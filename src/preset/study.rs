@@ -160,31 +160,13 @@ pub fn build(
     bird: Option<&str>,
     sets: &[String],
 ) -> Result<(StudySpec, Vec<crate::session::Override>), BuildError> {
-    use crate::session::Override;
     let mut spec = load(study)?;
-    let mut overrides = Vec::new();
-    if let Some(b) = bird {
-        overrides.push(Override {
-            key: "bird".into(),
-            value: b.into(),
-        });
-    }
-    for s in sets {
-        let (key, value) = s.split_once('=').ok_or_else(|| {
-            let keys: Vec<String> = crate::study::spec::set_keys()
-                .into_iter()
-                .map(|k| k.key)
-                .collect();
-            BuildError::Set(format!(
-                "--set {s}: expected KEY=VALUE; valid keys: {}",
-                keys.join(", ")
-            ))
-        })?;
-        overrides.push(Override {
-            key: key.trim().into(),
-            value: value.trim().into(),
-        });
-    }
+    let overrides = super::any::parse_overrides(bird, sets, || {
+        crate::study::spec::set_keys()
+            .into_iter()
+            .map(|k| k.key)
+            .collect()
+    })?;
     for o in &overrides {
         spec.set(&o.key, &o.value)
             .map_err(|e| BuildError::Set(e.0))?;

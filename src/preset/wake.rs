@@ -90,6 +90,65 @@ fn bad(origin: &str, message: String) -> PresetError {
     }
 }
 
+/// Build the wake study `name` with an optional bird and `KEY=VALUE`
+/// overrides applied in order ([`WakeStudySpec::set`]); an optimisation
+/// source is checked by building it too. What `wingbeat run` and the launch
+/// form do.
+pub fn build(
+    name: &str,
+    bird: Option<&str>,
+    sets: &[String],
+) -> Result<(WakeStudySpec, Vec<crate::session::Override>), super::study::BuildError> {
+    use super::study::BuildError;
+    let mut spec = load(name)?;
+    let overrides = super::any::parse_overrides(bird, sets, || {
+        WAKE_SET_KEYS.iter().map(|(k, _)| k.to_string()).collect()
+    })?;
+    for o in &overrides {
+        spec.set(&o.key, &o.value).map_err(BuildError::Set)?;
+    }
+    if let WakeSource::Optimise { study, sets } = &spec.source {
+        super::study::build(study, None, sets)?;
+    }
+    Ok((spec, overrides))
+}
+
+/// The `--set` keys of a wake study and what they take.
+pub const WAKE_SET_KEYS: &[(&str, &str)] = &[
+    ("bird", "bird preset, TOML file or mass:KG"),
+    (
+        "wake.control_points",
+        "trailing filaments per wing K, integer ≥ 1",
+    ),
+    (
+        "wake.releases_per_beat",
+        "marker releases per wingbeat, integer ≥ 1",
+    ),
+    (
+        "wake.steps_per_beat",
+        "time steps per wingbeat, a multiple of the releases",
+    ),
+    ("wake.beats", "wingbeats simulated, integer ≥ 1"),
+    ("wake.elements", "blade elements of the wing model N_j"),
+    (
+        "wake.core_radius_m",
+        "vortex core radius (m), ≥ ¼ mean chord",
+    ),
+    (
+        "wake.release_only_extended",
+        "1: release markers only while the wing is extended",
+    ),
+    (
+        "source.KEY",
+        "any --set key of the optimisation source study, e.g. source.mesh.points_per_variable",
+    ),
+    (
+        "from",
+        "take the wingbeat from this session (path or id) instead of optimising",
+    ),
+    ("solution", "with from: the solution id"),
+];
+
 /// Parse a wake study TOML text.
 pub fn parse(text: &str, origin: &str) -> Result<WakeStudySpec, PresetError> {
     let f: WakeFile =

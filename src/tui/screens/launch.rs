@@ -1,17 +1,20 @@
-//! The launch form: the `--set` overrides of a study preset, validated as
-//! they are typed with the same code `wingbeat run` uses
-//! ([`preset::study::build`]), so a value the form accepts is one the CLI
-//! accepts and a bad value is explained in the field before anything starts.
+//! The launch form: the `--set` overrides of a preset of any kind
+//! (optimisation study, scan, wake study), validated as they are typed with
+//! the same code `wingbeat run` uses ([`preset::any::build`]), so a value the
+//! form accepts is one the CLI accepts and a bad value is explained in the
+//! field before anything starts.
 
 use crate::optimise::flight::{Setting, Variable};
 use crate::preset;
+use crate::preset::any::{AnyStudy, PresetKind};
 use crate::study::spec::{set_keys, Speeds, StudySpec};
+use crate::study::wake_study::WakeSource;
 
 /// What a field sets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum FieldKind {
     /// A plain `--set KEY=VALUE` key.
-    Key(&'static str),
+    Key(String),
     /// A variable: `LO:HI` frees it (`bounds.VAR`), a number fixes it (`fixed.VAR`).
     Variable(Variable),
 }
@@ -31,6 +34,9 @@ pub struct Field {
     pub error: Option<String>,
     /// What the field takes.
     pub help: String,
+    /// Empty means "the preset's value" (fields whose value the form does
+    /// not know: scan parameters, wake settings).
+    pub optional: bool,
 }
 
 impl Field {
@@ -40,7 +46,7 @@ impl Field {
         if v == self.default.trim() {
             return None;
         }
-        Some(match self.kind {
+        Some(match &self.kind {
             FieldKind::Key(k) => format!("{k}={v}"),
             FieldKind::Variable(var) if v.contains(':') => format!("bounds.{}={v}", var.key()),
             FieldKind::Variable(var) => format!("fixed.{}={v}", var.key()),
@@ -65,8 +71,10 @@ const PLAIN: &[(&str, &str)] = &[
 /// The launch form of one study preset.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LaunchForm {
-    /// The study preset.
+    /// The preset.
     pub study: String,
+    /// What kind of preset it is.
+    pub kind: PresetKind,
     /// Its description.
     pub description: String,
     /// Its thesis section.
@@ -77,8 +85,8 @@ pub struct LaunchForm {
     pub selected: usize,
     /// An error of the whole form (fields valid one by one, inconsistent together).
     pub form_error: Option<String>,
-    /// Mesh starts per point and points, when the form is valid.
-    pub plan: Option<(usize, usize)>,
+    /// What will run (e.g. `64 starts × 1 point`), when the form is valid.
+    pub plan: Option<String>,
     /// A launch is under way (waiting for the CLI to answer).
     pub launching: bool,
     /// Why the last launch failed.
@@ -137,56 +145,28 @@ fn variable_default(spec: &StudySpec, v: Variable) -> String {
 }
 
 impl LaunchForm {
-    /// The form for `study`, filled with the preset's values.
+    /// The form for the preset `study` of any kind, filled with the
+    /// preset's values.
     pub fn new(study: &str) -> Result<LaunchForm, String> {
-        let spec = preset::study::load(study).map_err(|e| e.to_string())?;
-        let helps = set_keys();
-        let help = |k: &str| {
-            helps
-                .iter()
-                .find(|h| h.key == k)
-                .map(|h| h.help.clone())
-                .unwrap_or_default()
+        let (spec, _) = preset::any::build(study, None, &[]).map_err(|e| e.to_string())?;
+        let (name, description, thesis, fields) = match &spec {
+            AnyStudy::Optimise(s) => (&s.name, &s.description, &s.thesis, optimise_fields(s)),
+            AnyStudy::Scan(s) => {
+                let keys = s.set_keys();
+                (&s.name, &s.description, &s.thesis, optional_fields(&keys))
+            }
+            AnyStudy::Wake(s) => (
+                &s.name,
+                &s.description,
+                &s.thesis,
+                optional_fields(&wake_keys(&s.source)),
+            ),
         };
-        let mut fields: Vec<Field> = PLAIN
-            .iter()
-            .map(|(key, label)| {
-                let default = plain_default(&spec, key);
-                Field {
-                    kind: FieldKind::Key(key),
-                    label: (*label).into(),
-                    value: default.clone(),
-                    default,
-                    error: None,
-                    help: format!("{key}: {}", help(key)),
-                }
-            })
-            .collect();
-        for v in Variable::ALL {
-            let default = variable_default(&spec, v);
-            let (lo, hi) = v.model_range();
-            let extra = if v == Variable::SpeedMs {
-                " (used when speeds = free)"
-            } else {
-                ""
-            };
-            fields.push(Field {
-                kind: FieldKind::Variable(v),
-                label: v.label().into(),
-                value: default.clone(),
-                default,
-                error: None,
-                help: format!(
-                    "{}: LOWER:UPPER frees it (bounds.{k}), a number fixes it (fixed.{k}); within {lo}–{hi}{extra}",
-                    v.key(),
-                    k = v.key()
-                ),
-            });
-        }
         let mut form = LaunchForm {
-            study: spec.name.clone(),
-            description: spec.description.clone(),
-            thesis: spec.thesis.clone(),
+            study: name.clone(),
+            kind: spec.kind(),
+            description: description.clone(),
+            thesis: thesis.clone(),
             fields,
             selected: 0,
             form_error: None,
@@ -197,7 +177,99 @@ impl LaunchForm {
         form.validate();
         Ok(form)
     }
+}
 
+/// The form's keys of a wake study: its own settings, and for an
+/// optimisation source the two that size that optimisation.
+fn wake_keys(source: &WakeSource) -> Vec<(String, String)> {
+    let mut keys: Vec<(String, String)> = preset::wake::WAKE_SET_KEYS
+        .iter()
+        .filter(|(k, _)| !matches!(*k, "source.KEY" | "from" | "solution"))
+        .map(|(k, h)| (k.to_string(), h.to_string()))
+        .collect();
+    if matches!(source, WakeSource::Optimise { .. }) {
+        for (key, help) in [
+            (
+                "source.speeds",
+                "speeds of the optimisation run first (m/s), e.g. 0:24:4",
+            ),
+            (
+                "source.mesh.points_per_variable",
+                "mesh points per free variable of that optimisation, integer ≥ 1",
+            ),
+        ] {
+            keys.push((key.into(), help.into()));
+        }
+    }
+    keys
+}
+
+/// Fields that start empty ("the preset's value") for `(key, help)` pairs.
+fn optional_fields(keys: &[(String, String)]) -> Vec<Field> {
+    keys.iter()
+        .map(|(key, help)| Field {
+            kind: FieldKind::Key(key.clone()),
+            label: key.clone(),
+            value: String::new(),
+            default: String::new(),
+            error: None,
+            help: format!("{key}: {help} (empty: the preset's value)"),
+            optional: true,
+        })
+        .collect()
+}
+
+/// The fields of an optimisation study: the plain keys, then one per variable.
+fn optimise_fields(spec: &StudySpec) -> Vec<Field> {
+    let helps = set_keys();
+    let help = |k: &str| {
+        helps
+            .iter()
+            .find(|h| h.key == k)
+            .map(|h| h.help.clone())
+            .unwrap_or_default()
+    };
+    let mut fields: Vec<Field> = PLAIN
+        .iter()
+        .map(|(key, label)| {
+            let default = plain_default(spec, key);
+            Field {
+                kind: FieldKind::Key(key.to_string()),
+                label: (*label).into(),
+                value: default.clone(),
+                default,
+                error: None,
+                help: format!("{key}: {}", help(key)),
+                optional: false,
+            }
+        })
+        .collect();
+    for v in Variable::ALL {
+        let default = variable_default(spec, v);
+        let (lo, hi) = v.model_range();
+        let extra = if v == Variable::SpeedMs {
+            " (used when speeds = free)"
+        } else {
+            ""
+        };
+        fields.push(Field {
+            kind: FieldKind::Variable(v),
+            label: v.label().into(),
+            value: default.clone(),
+            default,
+            error: None,
+            help: format!(
+                "{}: LOWER:UPPER frees it (bounds.{k}), a number fixes it (fixed.{k}); within {lo}–{hi}{extra}",
+                v.key(),
+                k = v.key()
+            ),
+            optional: false,
+        });
+    }
+    fields
+}
+
+impl LaunchForm {
     /// The overrides the form adds to the preset, in field order.
     pub fn sets(&self) -> Vec<String> {
         self.fields.iter().filter_map(Field::set).collect()
@@ -212,7 +284,7 @@ impl LaunchForm {
     pub fn validate(&mut self) {
         let study = self.study.clone();
         for f in &mut self.fields {
-            f.error = if f.value.trim().is_empty() {
+            f.error = if f.value.trim().is_empty() && !f.optional {
                 Some("empty: type a value (the preset's is shown in the help)".into())
             } else {
                 f.set().and_then(|set| check_one(&study, f, &set))
@@ -223,13 +295,8 @@ impl LaunchForm {
         if self.fields.iter().any(|f| f.error.is_some()) {
             return;
         }
-        match preset::study::build(&study, None, &self.sets()) {
-            Ok((spec, _)) => {
-                let speeds = spec.point_speeds();
-                let free = spec.point_variables(speeds[0]).free_variables().len() as u32;
-                let starts = spec.points_per_variable.saturating_pow(free);
-                self.plan = Some((starts, speeds.len()));
-            }
+        match preset::any::build(&study, None, &self.sets()) {
+            Ok((spec, _)) => self.plan = Some(plan(&spec)),
             Err(e) => self.form_error = Some(e.to_string()),
         }
     }
@@ -267,14 +334,38 @@ impl LaunchForm {
     }
 }
 
+/// What a valid form will run, in a few words.
+fn plan(spec: &AnyStudy) -> String {
+    match spec {
+        AnyStudy::Optimise(spec) => {
+            let speeds = spec.point_speeds();
+            let free = spec.point_variables(speeds[0]).free_variables().len() as u32;
+            let starts = spec.points_per_variable.saturating_pow(free);
+            let points = spec.points().len();
+            format!(
+                "{starts} starts × {points} point{}",
+                if points == 1 { "" } else { "s" }
+            )
+        }
+        AnyStudy::Scan(spec) => format!("{} at fixed kinematics", spec.kind),
+        AnyStudy::Wake(spec) => match &spec.source {
+            WakeSource::Optimise { study, .. } => format!("optimise {study}, then its free wake"),
+            WakeSource::Glide { lift_coefficients } => {
+                format!("{} glide wake(s)", lift_coefficients.len())
+            }
+            WakeSource::Kinematics { .. } => "free wake of the given wingbeat".into(),
+        },
+    }
+}
+
 /// The error of one override applied alone to the preset, if any.
 fn check_one(study: &str, f: &Field, set: &str) -> Option<String> {
-    if f.kind == FieldKind::Key("bird") {
+    if f.kind == FieldKind::Key("bird".into()) {
         if let Err(e) = preset::bird::load(f.value.trim()) {
             return Some(e.to_string());
         }
     }
-    match preset::study::build(study, None, &[set.to_string()]) {
+    match preset::any::build(study, None, &[set.to_string()]) {
         Ok(_) => None,
         // Errors of the whole spec (e.g. speeds = free without speed bounds)
         // are reported once for the form, not blamed on this field.
@@ -290,7 +381,7 @@ mod tests {
 
     #[test]
     fn defaults_make_no_overrides_and_are_valid() {
-        for (name, _, _) in preset::study::list() {
+        for (_, name, _, _) in preset::any::list() {
             let f = LaunchForm::new(&name).unwrap();
             assert!(f.sets().is_empty(), "{name}: {:?}", f.sets());
             assert!(f.is_valid(), "{name}: {:?}", f.form_error);
@@ -310,7 +401,7 @@ mod tests {
         f.type_char('2');
         assert!(f.is_valid());
         assert_eq!(f.sets(), ["mesh.points_per_variable=2"]);
-        assert_eq!(f.plan, Some((64, 1)));
+        assert_eq!(f.plan.as_deref(), Some("64 starts × 1 point"));
     }
 
     #[test]
@@ -333,6 +424,41 @@ mod tests {
         }
         assert_eq!(f.sets(), ["bounds.elevation_deg=10:80"]);
         assert!(f.is_valid());
+    }
+
+    #[test]
+    fn scan_and_wake_forms_take_their_own_keys() {
+        let mut f = LaunchForm::new("pronation-scan").unwrap();
+        assert_eq!(f.kind, PresetKind::Scan);
+        let i = f
+            .fields
+            .iter()
+            .position(|x| x.label == "kinematics.frequency_hz")
+            .unwrap();
+        f.selected = i;
+        for c in "55".chars() {
+            f.type_char(c);
+        }
+        assert!(f.is_valid(), "{:?}", f.fields[i].error);
+        assert_eq!(f.sets(), ["kinematics.frequency_hz=55"]);
+        f.clear();
+        f.type_char('-');
+        assert!(f.fields[i].error.is_some(), "a bare minus is not a number");
+        let mut w = LaunchForm::new("wake-glide").unwrap();
+        assert_eq!(w.kind, PresetKind::Wake);
+        let i = w
+            .fields
+            .iter()
+            .position(|x| x.label == "wake.beats")
+            .unwrap();
+        w.selected = i;
+        w.type_char('0');
+        let e = w.fields[i].error.clone().unwrap();
+        assert!(e.contains("beats"), "{e}");
+        w.backspace();
+        w.type_char('2');
+        assert!(w.is_valid());
+        assert_eq!(w.sets(), ["wake.beats=2"]);
     }
 
     #[test]

@@ -39,13 +39,12 @@ pub fn render(form: &LaunchForm, frame: &mut Frame, area: Rect, theme: &Theme) {
             "launching… (waiting for `wingbeat run --detach`)",
             theme.warn(),
         )
-    } else if let Some((starts, points)) = form.plan {
+    } else if let Some(plan) = &form.plan {
         let changed = form.sets().len();
         Line::from(vec![
             Span::styled("✓ ", theme.ok()),
             Span::raw(format!(
-                "{starts} starts × {points} point{} · {changed} override{} · Enter launches",
-                if points == 1 { "" } else { "s" },
+                "{plan} · {changed} override{} · Enter launches",
                 if changed == 1 { "" } else { "s" },
             )),
         ])
@@ -69,7 +68,13 @@ pub fn render(form: &LaunchForm, frame: &mut Frame, area: Rect, theme: &Theme) {
     } else {
         0
     };
-    let label_w = 16;
+    let label_w = form
+        .fields
+        .iter()
+        .map(|f| f.label.chars().count() + 1)
+        .max()
+        .unwrap_or(0)
+        .clamp(16, 34);
     let longest = form
         .fields
         .iter()
@@ -90,6 +95,9 @@ pub fn render(form: &LaunchForm, frame: &mut Frame, area: Rect, theme: &Theme) {
             let mut value = f.value.clone();
             if sel {
                 value.push('▏');
+            }
+            if value.is_empty() && f.optional {
+                value = "(preset)".into();
             }
             let value_style = if f.error.is_some() {
                 theme.error()

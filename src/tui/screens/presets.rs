@@ -1,5 +1,6 @@
-//! The Presets tab: the study presets with their description, thesis
-//! section, bird and defaults. `r` or Enter opens the launch form.
+//! The Presets tab: every preset — optimisation studies, scans and wake
+//! studies — with its description, thesis section, bird and defaults. `r`
+//! or Enter opens the launch form.
 
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
@@ -8,7 +9,10 @@ use ratatui::Frame;
 
 use crate::optimise::flight::{Setting, Variable};
 use crate::preset;
+use crate::preset::any::{AnyStudy, PresetKind};
+use crate::study::scan::ScanSpec;
 use crate::study::spec::{Speeds, StudySpec};
+use crate::study::wake_study::{WakeSource, WakeStudySpec};
 use crate::tui::table::{render_table, Column, ListState, SortKey};
 use crate::tui::theme::Theme;
 
@@ -17,12 +21,14 @@ use crate::tui::theme::Theme;
 pub struct PresetItem {
     /// Name.
     pub name: String,
+    /// Optimisation, scan or wake.
+    pub kind: PresetKind,
     /// One-line description.
     pub description: String,
     /// Thesis section.
     pub thesis: String,
     /// The preset as loaded, or why it does not load.
-    pub spec: Result<StudySpec, String>,
+    pub spec: Result<AnyStudy, String>,
 }
 
 /// State of the Presets tab.
@@ -43,6 +49,19 @@ fn columns() -> Vec<Column<PresetItem>> {
             sort: |p| SortKey::Text(p.name.clone()),
         },
         Column {
+            title: "kind",
+            width: Constraint::Length(4),
+            cell: |p| {
+                match p.kind {
+                    PresetKind::Optimise => "opt",
+                    PresetKind::Scan => "scan",
+                    PresetKind::Wake => "wake",
+                }
+                .to_string()
+            },
+            sort: |p| SortKey::Text(p.kind.name().to_string()),
+        },
+        Column {
             title: "thesis",
             width: Constraint::Length(7),
             cell: |p| p.thesis.split(',').next().unwrap_or("").to_string(),
@@ -57,13 +76,16 @@ pub fn key(p: &PresetItem) -> String {
 }
 
 impl PresetsScreen {
-    /// The built-in study presets.
+    /// The built-in presets of every kind.
     pub fn load() -> PresetsScreen {
-        let items = preset::study::list()
+        let items = preset::any::list()
             .into_iter()
-            .map(|(name, description, thesis)| PresetItem {
-                spec: preset::study::load(&name).map_err(|e| e.to_string()),
+            .map(|(kind, name, description, thesis)| PresetItem {
+                spec: preset::any::build(&name, None, &[])
+                    .map(|(s, _)| s)
+                    .map_err(|e| e.to_string()),
                 name,
+                kind,
                 description,
                 thesis,
             })
@@ -90,12 +112,12 @@ impl PresetsScreen {
     /// Draws the tab.
     pub fn render(&self, frame: &mut Frame, area: Rect, theme: &Theme) {
         let [left, right] =
-            Layout::horizontal([Constraint::Length(30), Constraint::Fill(1)]).areas(area);
+            Layout::horizontal([Constraint::Length(36), Constraint::Fill(1)]).areas(area);
         render_table(
             frame,
             left,
             theme,
-            Line::from(" Study presets "),
+            Line::from(" Presets "),
             &columns(),
             &self.items,
             &self.list,
@@ -132,13 +154,113 @@ fn detail<'a>(p: &'a PresetItem, theme: &Theme) -> Vec<Line<'a>> {
         Line::raw(""),
         kv("thesis", p.thesis.clone(), theme),
     ];
-    let spec = match &p.spec {
-        Ok(s) => s,
+    match &p.spec {
+        Ok(AnyStudy::Optimise(s)) => optimise_detail(s, &mut lines, theme),
+        Ok(AnyStudy::Scan(s)) => scan_detail(s, &mut lines, theme),
+        Ok(AnyStudy::Wake(s)) => wake_detail(s, &mut lines, theme),
         Err(e) => {
             lines.push(Line::styled(e.clone(), theme.error()));
             return lines;
         }
+    }
+    lines.push(Line::raw(""));
+    lines.push(Line::from(vec![
+        Span::styled("r", theme.key()),
+        Span::styled(" or ", theme.dim()),
+        Span::styled("Enter", theme.key()),
+        Span::styled(" opens the launch form", theme.dim()),
+    ]));
+    lines
+}
+
+fn scan_detail<'a>(spec: &ScanSpec, lines: &mut Vec<Line<'a>>, theme: &Theme) {
+    lines.push(kv("bird", spec.bird.clone(), theme));
+    lines.push(kv(
+        "kind",
+        format!("{} at fixed kinematics (no optimisation)", spec.kind),
+        theme,
+    ));
+    let k = &spec.kinematics;
+    lines.push(kv(
+        "kinematics",
+        format!(
+            "V {} m/s · f {} Hz · Φ {}° · Θ {}° · γ {}° · E {}",
+            spec.condition.speed_ms,
+            k.frequency_hz,
+            k.elevation_deg,
+            k.pronation_deg,
+            k.stroke_plane_deg,
+            k.extension
+        ),
+        theme,
+    ));
+    if spec.kind.uses_resolution() {
+        lines.push(kv(
+            "resolution",
+            format!(
+                "{} × {}",
+                spec.resolution.elements, spec.resolution.timesteps
+            ),
+            theme,
+        ));
+    }
+    lines.push(kv(
+        "keys",
+        spec.set_keys()
+            .into_iter()
+            .map(|(k, _)| k)
+            .collect::<Vec<_>>()
+            .join(", "),
+        theme,
+    ));
+}
+
+fn wake_detail<'a>(spec: &WakeStudySpec, lines: &mut Vec<Line<'a>>, theme: &Theme) {
+    lines.push(kv("bird", spec.bird.clone(), theme));
+    let source = match &spec.source {
+        WakeSource::Optimise { study, sets } if sets.is_empty() => {
+            format!("optimises {study} first, then the wake of each point's best")
+        }
+        WakeSource::Optimise { study, sets } => {
+            format!("optimises {study} ({}) first", sets.join(" "))
+        }
+        WakeSource::Glide { lift_coefficients } => format!(
+            "non-flapping glide at c_l = {}",
+            lift_coefficients
+                .iter()
+                .map(|c| c.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        WakeSource::Kinematics { speed_ms, .. } => {
+            format!("a given wingbeat at {speed_ms} m/s")
+        }
     };
+    lines.push(kv("source", source, theme));
+    let w = &spec.settings;
+    lines.push(kv(
+        "wake",
+        format!(
+            "K {} filaments · {} releases and {} steps per beat · {} beats",
+            w.control_points, w.releases_per_beat, w.steps_per_beat, w.beats
+        ),
+        theme,
+    ));
+    lines.push(kv(
+        "field",
+        format!(
+            "planes at x0 = {:?} m, ±{} m, {}² nodes",
+            spec.planes_x_m, spec.plane_half_width_m, spec.plane_nodes
+        ),
+        theme,
+    ));
+    if !spec.convergence.is_empty() {
+        let keys: Vec<&str> = spec.convergence.iter().map(|(k, _)| k.as_str()).collect();
+        lines.push(kv("convergence", keys.join(", "), theme));
+    }
+}
+
+fn optimise_detail<'a>(spec: &StudySpec, lines: &mut Vec<Line<'a>>, theme: &Theme) {
     lines.push(kv("bird", spec.bird.clone(), theme));
     lines.push(kv(
         "cost",
@@ -193,14 +315,6 @@ fn detail<'a>(p: &'a PresetItem, theme: &Theme) -> Vec<Line<'a>> {
         ),
         theme,
     ));
-    lines.push(Line::raw(""));
-    lines.push(Line::from(vec![
-        Span::styled("r", theme.key()),
-        Span::styled(" or ", theme.dim()),
-        Span::styled("Enter", theme.key()),
-        Span::styled(" opens the launch form", theme.dim()),
-    ]));
-    lines
 }
 
 /// Short symbol of a variable (`Φ`, `f`, …).
