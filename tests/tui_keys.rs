@@ -465,3 +465,26 @@ fn a_wake_session_opens_on_its_wake_and_v_f_jk_move_through_it() {
     assert_eq!(app.results[0].wake_case_count(), 0);
     assert!(matches!(app.results[0].wake, Some(Ok(ref c)) if c.is_empty()));
 }
+
+#[test]
+fn a_scan_opens_on_its_tables_and_j_t_scroll_and_switch() {
+    let home = Home::with_scan();
+    let mut app = home.app();
+    app.open_results(home.session_dir(SCAN), SCAN);
+    let r = &app.results[0];
+    assert_eq!(r.view, wingbeat::tui::screens::results::TABLES);
+    let rows = r.results().unwrap().tables[0].rows.len();
+    assert_eq!(rows, 10, "0°, 10°, …, 90°");
+    type_str(&mut app, "jj");
+    assert_eq!(app.results[0].table_row, 2);
+    type_str(&mut app, "G");
+    press(&mut app, KeyCode::PageDown);
+    assert_eq!(
+        app.results[0].table_row,
+        rows - 1,
+        "never past the last row"
+    );
+    type_str(&mut app, "t");
+    assert_eq!(app.results[0].table, 0, "one table: t wraps to it");
+    assert_eq!(app.results[0].table_row, 0, "a new table starts at its top");
+}

@@ -194,6 +194,19 @@ fn results_wake_views() {
 }
 
 #[test]
+fn results_tables_of_a_scan_and_of_a_study() {
+    let home = Home::with_scan();
+    let mut app = open(&home, SCAN);
+    snap("tables_scan", &home, &app);
+    type_str(&mut app, "jjj");
+    snap("tables_scan_scrolled", &home, &app);
+    let home = Home::with_fixtures();
+    let mut app = open(&home, SWEEP);
+    type_str(&mut app, "7");
+    snap("tables_sweep", &home, &app);
+}
+
+#[test]
 fn results_while_the_job_runs() {
     let home = Home::with_fixtures();
     let app = open(&home, RUNNING);

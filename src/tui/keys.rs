@@ -28,6 +28,8 @@ pub enum Context {
     Sweep,
     /// The wake view of a results view.
     Wake,
+    /// The tables view of a results view.
+    Tables,
     /// Typing a list filter.
     Filter,
     /// The launch form.
@@ -56,6 +58,7 @@ impl Context {
             Context::Histories => "Results: time histories",
             Context::Sweep => "Results: sweep charts",
             Context::Wake => "Results: wake",
+            Context::Tables => "Results: tables",
             Context::Filter => "Filtering a list",
             Context::Launch => "Launch form",
             Context::Export => "Export dialog",
@@ -127,6 +130,8 @@ pub enum Action {
     CycleProjection,
     /// Next field plane of the wake.
     NextPlane,
+    /// Next table of the tables view.
+    NextTable,
     /// Previous sweep point.
     PrevPoint,
     /// Next sweep point.
@@ -271,10 +276,10 @@ pub static KEYS: &[Binding] = &[
     b!(&[Key::Up, Key::Ch('k')], "↑↓/jk", "move", "move the selection", Action::Up, &[C::Help], false),
     b!(&[Key::Down, Key::Ch('j')], "j", "down", "scroll down", Action::Down, &[C::Help], false),
     // Lists.
-    b!(&[Key::Up, Key::Ch('k')], "↑↓/jk", "move", "move the selection up / down (signal, chart, wake case)", Action::Up, &[C::List, C::Histories, C::Sweep, C::Wake], true),
-    b!(&[Key::Down, Key::Ch('j')], "j/↓", "down", "move the selection down", Action::Down, &[C::List, C::Histories, C::Sweep, C::Wake], false),
-    b!(&[Key::PageUp], "PgUp", "page up", "one page up", Action::PageUp, &[C::List], false),
-    b!(&[Key::PageDown], "PgDn", "page down", "one page down", Action::PageDown, &[C::List], false),
+    b!(&[Key::Up, Key::Ch('k')], "↑↓/jk", "move", "move the selection up / down (signal, chart, wake case)", Action::Up, &[C::List, C::Histories, C::Sweep, C::Wake, C::Tables], true),
+    b!(&[Key::Down, Key::Ch('j')], "j/↓", "down", "move the selection down", Action::Down, &[C::List, C::Histories, C::Sweep, C::Wake, C::Tables], false),
+    b!(&[Key::PageUp], "PgUp", "page up", "one page up", Action::PageUp, &[C::List, C::Tables], false),
+    b!(&[Key::PageDown], "PgDn", "page down", "one page down", Action::PageDown, &[C::List, C::Tables], false),
     b!(&[Key::Home, Key::Ch('g')], "g/Home", "top", "first row", Action::Top, &[C::List], false),
     b!(&[Key::End, Key::Ch('G')], "G/End", "bottom", "last row", Action::Bottom, &[C::List], false),
     b!(&[Key::Ch('/')], "/", "filter", "filter the list (type to narrow it)", Action::Filter, &[C::List], true),
@@ -297,12 +302,14 @@ pub static KEYS: &[Binding] = &[
     b!(&[Key::Ch('4')], "4", "histories", "time histories of the selected solution", Action::View(3), &[C::Results], false),
     b!(&[Key::Ch('5')], "5", "sweep", "sweep charts", Action::View(4), &[C::Results], false),
     b!(&[Key::Ch('6')], "6", "wake", "wake markers and vorticity heat map", Action::View(5), &[C::Results], false),
+    b!(&[Key::Ch('7')], "7", "tables", "the study's tables and checked statements", Action::View(6), &[C::Results], false),
     b!(&[Key::Enter], "Enter", "histories", "time histories of the selected solution", Action::Open, &[C::Solutions], true),
     b!(&[Key::Ch('a')], "a", "rejected", "show / hide rejected end points", Action::ToggleRejected, &[C::Solutions], false),
     b!(&[Key::Ch('c')], "c", "chart", "sparklines ↔ full line chart of the selected signal", Action::ToggleChart, &[C::Histories], true),
     b!(&[Key::Ch('b')], "b", "band", "envelope band 1 / 3 / 5 %", Action::CycleBand, &[C::Sweep], true),
     b!(&[Key::Ch('v')], "v", "view", "markers from the side / top / front", Action::CycleProjection, &[C::Wake], true),
     b!(&[Key::Ch('f')], "f", "plane", "next field plane of the heat map", Action::NextPlane, &[C::Wake], true),
+    b!(&[Key::Ch('t')], "t", "table", "next table", Action::NextTable, &[C::Tables], true),
     b!(&[Key::Ch('['), Key::Ch('p')], "[ ]", "point", "previous / next sweep point", Action::PrevPoint, &[C::Results], true),
     b!(&[Key::Ch(']'), Key::Ch('N')], "]", "next point", "next sweep point", Action::NextPoint, &[C::Results], false),
     b!(&[Key::Ch('w')], "w", "close tab", "close this results tab", Action::CloseTab, &[C::Results], false),

@@ -28,6 +28,9 @@ pub const INTERRUPTED: &str = "20260301-090000-min-power-cruise-dddd";
 /// A finished wake study (real, small wake of the Table 4 wingbeat).
 pub const WAKE: &str = "20260301-080000-wake-convergence-eeee";
 
+/// A finished scan (real pronation scan of the hummingbird, coarse).
+pub const SCAN: &str = "20260301-070000-pronation-scan-ffff";
+
 /// A pid above any Linux `pid_max`: never alive.
 pub const DEAD_PID: u32 = 9_999_999;
 
@@ -65,6 +68,13 @@ impl Home {
     pub fn with_wake() -> Home {
         let h = Home::empty();
         h.wake();
+        h
+    }
+
+    /// Only the scan session.
+    pub fn with_scan() -> Home {
+        let h = Home::empty();
+        h.scan();
         h
     }
 
@@ -233,6 +243,38 @@ impl Home {
         doc["study"] = json!("wake-convergence");
         doc["tables"] = serde_json::to_value(tables).unwrap();
         doc["wake"] = serde_json::to_value(&spec).unwrap();
+        self.write(id, "results", &doc);
+    }
+
+    /// A finished pronation scan, run by the library at 10° steps and
+    /// stored as the worker stores it.
+    pub fn scan(&self) {
+        let id = SCAN;
+        self.manifest(
+            id,
+            "hover pronation",
+            "pronation-scan",
+            "finished",
+            "2026-03-01T07:00:00Z",
+            Some("2026-03-01T07:00:01Z"),
+            Some("2026-03-01T07:00:01Z"),
+            Some(DEAD_PID),
+            json!([{ "key": "parameters.step_deg", "value": "10" }]),
+        );
+        let (spec, _) = wingbeat::preset::scan::build(
+            "pronation-scan",
+            None,
+            &["parameters.step_deg=10".to_string()],
+        )
+        .unwrap();
+        let bird = wingbeat::preset::bird::load(&spec.bird).unwrap();
+        let cancel = std::sync::atomic::AtomicBool::new(false);
+        let out = wingbeat::study::scan::run_scan(&spec, &bird, &cancel, &|_, _| {}).unwrap();
+        let mut doc = results("min-power-cruise", id, vec![], json!({}));
+        doc["study"] = json!("pronation-scan");
+        doc["bird"] = json!("hummingbird");
+        doc["tables"] = serde_json::to_value(out.tables).unwrap();
+        doc["summary"] = json!({ "kind": "scan", "scan": spec, "result": out.summary });
         self.write(id, "results", &doc);
     }
 

@@ -4,6 +4,7 @@
 
 mod histories;
 mod solutions;
+mod study_tables;
 mod sweep;
 mod tables;
 mod view;
@@ -21,14 +22,15 @@ use crate::tui::wake_data::{self, WakeCase};
 pub use histories::SIGNALS;
 pub use solutions::SolRow;
 
-/// The sub-views, in `1`…`6` order.
-pub const VIEWS: [&str; 6] = [
+/// The sub-views, in `1`…`7` order.
+pub const VIEWS: [&str; 7] = [
     "Solutions",
     "Families",
     "Envelopes",
     "Histories",
     "Sweep",
     "Wake",
+    "Tables",
 ];
 
 /// Index of the time-histories view.
@@ -36,6 +38,9 @@ pub const HISTORIES: usize = 3;
 
 /// Index of the wake view.
 pub const WAKE: usize = 5;
+
+/// Index of the tables view.
+pub const TABLES: usize = 6;
 
 /// State of one session's results view.
 #[derive(Debug, Clone)]
@@ -76,6 +81,10 @@ pub struct ResultsScreen {
     pub wake_projection: Projection,
     /// Selected field plane of the wake case.
     pub wake_plane: usize,
+    /// Selected table of the tables view.
+    pub table: usize,
+    /// First row shown of that table.
+    pub table_row: usize,
 }
 
 impl ResultsScreen {
@@ -100,10 +109,14 @@ impl ResultsScreen {
             wake_case: 0,
             wake_projection: Projection::Side,
             wake_plane: 0,
+            table: 0,
+            table_row: 0,
         };
         s.rebuild_rows();
         if s.results().is_some_and(|r| r.wake.is_some()) {
             s.set_view(WAKE);
+        } else if s.results().is_some_and(|r| r.points.is_empty()) {
+            s.set_view(TABLES);
         }
         s
     }
@@ -264,6 +277,7 @@ impl ResultsScreen {
             3 => vec![Context::Histories, Context::Results, Context::Global],
             4 => vec![Context::Sweep, Context::Results, Context::Global],
             WAKE => vec![Context::Wake, Context::Results, Context::Global],
+            TABLES => vec![Context::Tables, Context::Results, Context::Global],
             _ => vec![Context::Results, Context::Global],
         }
     }
@@ -308,6 +322,11 @@ impl ResultsScreen {
             Action::ToggleChart => self.chart = !self.chart,
             Action::CycleBand => self.band = (self.band + 1) % 3,
             Action::CycleProjection => self.wake_projection = self.wake_projection.next(),
+            Action::NextTable => {
+                let n = self.results().map_or(0, |r| r.tables.len()).max(1);
+                self.table = (self.table + 1) % n;
+                self.table_row = 0;
+            }
             Action::NextPlane => {
                 let n = self.wake_plane_count().max(1);
                 self.wake_plane = (self.wake_plane + 1) % n;
@@ -344,6 +363,17 @@ impl ResultsScreen {
             WAKE => {
                 self.wake_case = step_index(self.wake_case, self.wake_case_count(), m);
                 self.wake_plane = 0;
+            }
+            TABLES => {
+                let rows = self
+                    .results()
+                    .and_then(|r| r.tables.get(self.table))
+                    .map_or(0, |t| t.rows.len());
+                self.table_row = match m {
+                    Move::PageUp => self.table_row.saturating_sub(10),
+                    Move::PageDown => (self.table_row + 10).min(rows.saturating_sub(1)),
+                    _ => step_index(self.table_row, rows, m),
+                };
             }
             _ => {}
         }

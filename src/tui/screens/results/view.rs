@@ -6,7 +6,9 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Gauge, Paragraph, Wrap};
 use ratatui::Frame;
 
-use super::{histories, solutions, sweep, tables, wake, ResultsScreen, VIEWS, WAKE};
+use super::{
+    histories, solutions, study_tables, sweep, tables, wake, ResultsScreen, TABLES, VIEWS, WAKE,
+};
 use crate::session::Status;
 use crate::tui::fmt::truncate;
 use crate::tui::store::SessionData;
@@ -56,6 +58,7 @@ pub fn render(s: &ResultsScreen, frame: &mut Frame, area: Rect, theme: &Theme) {
         2 => tables::render_envelopes(s, frame, body, theme),
         3 => histories::render(s, frame, body, theme),
         WAKE => wake::render(s, frame, body, theme),
+        TABLES => study_tables::render(s, frame, body, theme),
         _ => sweep::render(s, frame, body, theme),
     }
 }
