@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use super::error::{CliError, CliResult};
 use super::output::{fixed, print_json, write_file_atomic};
+use crate::model::geometry::{PathFrame, WingGeometry};
 use crate::model::{
     EvalOptions, Evaluation, FlightCondition, Kinematics, RangeError, Resolution, Variant,
     WingModel,
@@ -64,6 +65,9 @@ pub struct EvalArgs {
     /// Write the time histories (per time point, and α, c_l per element) to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub history: Option<PathBuf>,
+    /// Write the wingtip and wrist paths over one beat (body axes, N_t instants) to this CSV file.
+    #[arg(long, value_name = "FILE.csv")]
+    pub paths: Option<PathBuf>,
 }
 
 /// The command-line flag for a model input name, for error messages.
@@ -140,6 +144,15 @@ pub fn run(args: &EvalArgs) -> CliResult {
                 .map_err(|e| CliError::Failure(e.to_string()))?;
         write_file_atomic(path, &csv)?;
         eprintln!("wrote time histories to {}", path.display());
+    }
+    if let Some(path) = &args.paths {
+        let geometry = WingGeometry::new(&bird, resolution)
+            .map_err(|e| CliError::BadInput(format!("bird `{}`: {e}", args.bird)))?;
+        let samples = geometry.paths(&kinematics, resolution.timesteps, PathFrame::Body);
+        let csv = crate::export::wingbeat::paths_csv(&samples)
+            .map_err(|e| CliError::Failure(e.to_string()))?;
+        write_file_atomic(path, &csv)?;
+        eprintln!("wrote tip and wrist paths to {}", path.display());
     }
     if args.json {
         print_json(&to_json(args, &bird.name, variant, &eval))

@@ -1,4 +1,5 @@
-//! `wingbeat export`: write solutions or a solution's time histories to a file.
+//! `wingbeat export`: write solutions, a solution's time histories or its
+//! wingbeat pictures (postures, tip and wrist paths) to a file.
 
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
@@ -26,7 +27,35 @@ pub enum What {
     Wake,
     /// Velocity and vorticity field planes (needs a wake in the session).
     Field,
+    /// The wing's outline at `--instants` instants of one solution's beat.
+    Postures,
+    /// The wingtip and wrist paths over one solution's beat.
+    Paths,
 }
+
+/// Axes of the postures and paths.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum FrameChoice {
+    /// Body axes: the shoulder stays at the origin.
+    #[default]
+    Body,
+    /// Axes fixed in still air: the bird advances at `+V t` along x0.
+    StillAir,
+}
+
+/// How postures and paths are sampled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PictureOptions {
+    /// Axes of the positions.
+    pub frame: FrameChoice,
+    /// Number of instants (default 8 postures, 100 path samples).
+    pub instants: Option<usize>,
+}
+
+/// Allowed number of instants of postures.
+pub const POSTURE_INSTANTS: (usize, usize) = (1, 1000);
+/// Allowed number of instants of paths.
+pub const PATH_INSTANTS: (usize, usize) = (2, 100_000);
 
 /// File format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -35,7 +64,7 @@ pub enum Format {
     Csv,
     /// JSON.
     Json,
-    /// Legacy VTK (ParaView), for wakes and fields.
+    /// Legacy VTK (ParaView), for wakes, fields, postures and paths.
     Vtk,
 }
 
@@ -70,6 +99,14 @@ pub struct ExportArgs {
     /// With `--what tables`: only this table (see `wingbeat show SESSION --json`).
     #[arg(long)]
     pub table: Option<String>,
+    /// With `--what postures|paths`: body axes, or still-air axes in which
+    /// the bird advances at V along x0.
+    #[arg(long, value_enum, default_value = "body")]
+    pub frame: FrameChoice,
+    /// With `--what postures|paths`: number of instants `p = i/N` of the beat
+    /// (postures 1–1000, default 8; paths 2–100000, default 100).
+    #[arg(long)]
+    pub instants: Option<usize>,
 }
 
 /// One table as CSV bytes.
@@ -145,6 +182,9 @@ pub fn render(
 ) -> Result<(Vec<u8>, String), CliError> {
     let bad = CliError::BadInput;
     match (what, format) {
+        (What::Postures | What::Paths, _) => {
+            render_wingbeat(results, what, format, solution, PictureOptions::default())
+        }
         (What::Wake | What::Field, _) => Err(bad(
             "--what wake|field: use render_wake with the session".into(),
         )),
@@ -152,7 +192,8 @@ pub fn render(
             "--what tables writes one file per table; use `wingbeat export`".into(),
         )),
         (_, Format::Vtk) => Err(bad(
-            "--format vtk applies to --what wake and field; use csv or json".into(),
+            "--format vtk applies to --what wake, field, postures and paths; use csv or json"
+                .into(),
         )),
         (What::Solutions, Format::Csv) => Ok((
             solutions::to_csv(results).map_err(|e| CliError::Failure(e.to_string()))?,
@@ -175,11 +216,7 @@ pub fn render(
             ))
         }
         (What::Kinematics | What::Forces, _) => {
-            let id = match solution {
-                Some(id) => id.to_string(),
-                None => replay::default_solution(results)
-                    .ok_or_else(|| bad("this session has no solution yet".into()))?,
-            };
+            let id = solution_or_default(results, solution)?;
             let h = replay::histories(results, &id).map_err(bad)?;
             let columns = if what == What::Kinematics {
                 HistoryColumns::Kinematics
@@ -203,6 +240,105 @@ pub fn render(
             Ok((bytes, format!("{name}-{id}")))
         }
     }
+}
+
+fn solution_or_default(results: &StudyResults, solution: Option<&str>) -> Result<String, CliError> {
+    match solution {
+        Some(id) => Ok(id.to_string()),
+        None => replay::default_solution(results)
+            .ok_or_else(|| CliError::BadInput("this session has no solution yet".into())),
+    }
+}
+
+/// Checks `--instants` for `what` and returns it (or the default).
+pub fn instants_for(what: What, instants: Option<usize>) -> Result<usize, CliError> {
+    let ((lo, hi), default) = if what == What::Postures {
+        (POSTURE_INSTANTS, 8)
+    } else {
+        (PATH_INSTANTS, 100)
+    };
+    let n = instants.unwrap_or(default);
+    if n < lo || n > hi {
+        return Err(CliError::BadInput(format!(
+            "--instants {n} is out of range for --what {} (allowed: {lo}–{hi})",
+            if what == What::Postures {
+                "postures"
+            } else {
+                "paths"
+            }
+        )));
+    }
+    Ok(n)
+}
+
+/// The bytes of a picture export (`--what postures|paths`) of one wing:
+/// `n` instants of `kinematics` in `frame`, labelled with `source`.
+pub fn picture_bytes(
+    wing: &replay::SolutionWing,
+    what: What,
+    format: Format,
+    options: PictureOptions,
+) -> Result<Vec<u8>, CliError> {
+    use crate::export::wingbeat as wx;
+    use crate::model::geometry::PathFrame;
+    let n = instants_for(what, options.instants)?;
+    let frame = match options.frame {
+        FrameChoice::Body => PathFrame::Body,
+        FrameChoice::StillAir => PathFrame::still_air(wing.condition.speed_ms),
+    };
+    let g = &wing.geometry;
+    let info = wx::PictureInfo {
+        source: wing.id.clone(),
+        frame,
+        wing_length_m: g.wing_length_m(),
+        wrist_m: g.wrist_m(),
+    };
+    let fail = |e: crate::export::ExportError| CliError::Failure(e.to_string());
+    let k = &wing.kinematics;
+    Ok(if what == What::Postures {
+        let postures = g.postures(k, n, frame);
+        match format {
+            Format::Csv => wx::postures_csv(&postures).map_err(fail)?,
+            Format::Json => pretty(&wx::postures_json(&info, &postures))?,
+            Format::Vtk => wx::postures_polylines(&postures)
+                .polydata(&wx::vtk_title("postures", &info))
+                .into_bytes(),
+        }
+    } else {
+        let samples = g.paths(k, n, frame);
+        match format {
+            Format::Csv => wx::paths_csv(&samples).map_err(fail)?,
+            Format::Json => pretty(&wx::paths_json(&info, &samples))?,
+            Format::Vtk => {
+                let closed = frame == PathFrame::Body && k.frequency_hz > 0.0;
+                wx::paths_polylines(&samples, closed)
+                    .polydata(&wx::vtk_title("paths", &info))
+                    .into_bytes()
+            }
+        }
+    })
+}
+
+/// Postures or paths of solution `solution` (default: the best of the first
+/// point) and a short name for the default file name.
+pub fn render_wingbeat(
+    results: &StudyResults,
+    what: What,
+    format: Format,
+    solution: Option<&str>,
+    options: PictureOptions,
+) -> Result<(Vec<u8>, String), CliError> {
+    let id = solution_or_default(results, solution)?;
+    let wing = replay::wing_of(results, &id).map_err(CliError::BadInput)?;
+    let name = if what == What::Postures {
+        "postures"
+    } else {
+        "paths"
+    };
+    Ok((
+        picture_bytes(&wing, what, format, options)?,
+        format!("{name}-{id}"),
+    ))
 }
 
 /// Wake markers or field planes of case `case` (default `0`) of a wake session.
@@ -291,6 +427,16 @@ pub fn run(args: &ExportArgs) -> CliResult {
         What::Wake | What::Field => {
             render_wake(&s, args.what, args.format, args.solution.as_deref())?
         }
+        What::Postures | What::Paths => render_wingbeat(
+            &results,
+            args.what,
+            args.format,
+            args.solution.as_deref(),
+            PictureOptions {
+                frame: args.frame,
+                instants: args.instants,
+            },
+        )?,
         _ => render(&results, args.what, args.format, args.solution.as_deref())?,
     };
     let path = match &args.out {

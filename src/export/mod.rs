@@ -1,8 +1,10 @@
-//! Export formats (CSV, JSON; VTK for wakes): pure functions from results to
+//! Export formats (CSV, JSON; VTK for wakes and wingbeat pictures): pure functions from results to
 //! bytes, shared by `wingbeat export` and the TUI.
 
 pub mod history;
 pub mod solutions;
+pub mod vtk;
+pub mod wingbeat;
 
 /// An export that could not be produced.
 #[derive(Debug, thiserror::Error)]

@@ -34,6 +34,9 @@ use super::planform::{relative_chord, Elements};
 use super::rotation;
 use super::variant::Resolution;
 
+mod paths;
+pub use paths::{PathSample, Posture, Stroke};
+
 /// A position or vector in freestream axes `[x0, y0, z0]` (m).
 pub type Point = [f64; 3];
 

@@ -1,8 +1,10 @@
 //! Recompute the time histories of a stored solution from its parameters.
 
-use crate::model::{EvalOptions, FlightCondition, Histories, Kinematics, WingModel};
+use crate::model::geometry::WingGeometry;
+use crate::model::{Bird, EvalOptions, FlightCondition, Histories, Kinematics, WingModel};
 use crate::preset;
 use crate::study::results::{Solution, StudyResults};
+use crate::study::spec::StudySpec;
 
 /// The kinematics and condition of a solution.
 pub fn kinematics_of(s: &Solution, results: &StudyResults) -> (Kinematics, FlightCondition) {
@@ -26,9 +28,9 @@ pub fn kinematics_of(s: &Solution, results: &StudyResults) -> (Kinematics, Fligh
     )
 }
 
-/// Time histories of solution `id` at the study's final resolution.
-pub fn histories(results: &StudyResults, id: &str) -> Result<Histories, String> {
-    let s = results.solution(id).ok_or_else(|| {
+/// The solution `id`, or an error listing the ids there are.
+fn find<'a>(results: &'a StudyResults, id: &str) -> Result<&'a Solution, String> {
+    results.solution(id).ok_or_else(|| {
         let ids: Vec<&str> = results
             .points
             .iter()
@@ -39,8 +41,12 @@ pub fn histories(results: &StudyResults, id: &str) -> Result<Histories, String> 
             "no solution `{id}` in this session (solutions: {})",
             ids.join(", ")
         )
-    })?;
-    // The point's own study settings (its part and axis values applied).
+    })
+}
+
+/// The bird and study settings of the point solution `id` belongs to (its
+/// part and axis values applied).
+fn setup(results: &StudyResults, id: &str) -> Result<(Bird, StudySpec), String> {
     let index = point_of(results, id).map_or(0, |p| p.index);
     let spec = results
         .settings
@@ -50,6 +56,13 @@ pub fn histories(results: &StudyResults, id: &str) -> Result<Histories, String> 
         .map_or_else(|| results.settings.clone(), |p| p.spec);
     let mut bird = preset::bird::load(&spec.bird).map_err(|e| e.to_string())?;
     crate::study::spec::apply_bird_overrides(&mut bird, &spec.bird_overrides);
+    Ok((bird, spec))
+}
+
+/// Time histories of solution `id` at the study's final resolution.
+pub fn histories(results: &StudyResults, id: &str) -> Result<Histories, String> {
+    let s = find(results, id)?;
+    let (bird, spec) = setup(results, id)?;
     let model = WingModel::new(&bird, spec.resolution).map_err(|e| e.to_string())?;
     let (kinematics, condition) = kinematics_of(s, results);
     let e = model
@@ -65,6 +78,35 @@ pub fn histories(results: &StudyResults, id: &str) -> Result<Histories, String> 
         .map_err(|e| format!("solution {id}: {e}"))?;
     e.histories
         .ok_or_else(|| "the model returned no histories".to_string())
+}
+
+/// The wing of a stored solution, for pictures: its bird's geometry at the
+/// study's resolution, its kinematics and its flight condition (geometry
+/// only, no evaluation).
+#[derive(Debug, Clone)]
+pub struct SolutionWing {
+    /// Solution id.
+    pub id: String,
+    /// The bird's wing laid out like the model's.
+    pub geometry: WingGeometry,
+    /// The solution's kinematics.
+    pub kinematics: Kinematics,
+    /// The solution's flight condition.
+    pub condition: FlightCondition,
+}
+
+/// The wing of solution `id` (see [`SolutionWing`]).
+pub fn wing_of(results: &StudyResults, id: &str) -> Result<SolutionWing, String> {
+    let s = find(results, id)?;
+    let (bird, spec) = setup(results, id)?;
+    let geometry = WingGeometry::new(&bird, spec.resolution).map_err(|e| e.to_string())?;
+    let (kinematics, condition) = kinematics_of(s, results);
+    Ok(SolutionWing {
+        id: id.to_string(),
+        geometry,
+        kinematics,
+        condition,
+    })
 }
 
 /// The point a solution id (`POINT.RANK`) belongs to.

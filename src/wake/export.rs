@@ -30,6 +30,7 @@ use std::fmt::Write;
 
 use super::field::FieldGrid;
 use super::{Marker, ShedElement, Wake, Wing};
+use crate::export::vtk;
 
 /// Header of [`markers_csv`].
 pub const MARKER_CSV_HEADER: &str = "wing,filament,release_index,segment,release_time_s,x_m,y_m,z_m,strength_x_m3_s,strength_y_m3_s,strength_z_m3_s,circulation_m2_s";
@@ -183,19 +184,8 @@ impl WakeMesh {
     }
 }
 
-fn vtk_header(s: &mut String, title: &str, dataset: &str) {
-    let _ = writeln!(s, "# vtk DataFile Version 3.0");
-    let _ = writeln!(s, "{}", one_line(title));
-    let _ = writeln!(s, "ASCII");
-    let _ = writeln!(s, "DATASET {dataset}");
-}
-
 fn vtk_points(s: &mut String, markers: &[Marker]) {
-    let _ = writeln!(s, "POINTS {} double", markers.len());
-    for m in markers {
-        let p = m.position;
-        let _ = writeln!(s, "{:e} {:e} {:e}", p[0], p[1], p[2]);
-    }
+    vtk::points(s, markers.iter().map(|m| m.position));
 }
 
 fn vtk_point_data(s: &mut String, markers: &[Marker]) {
@@ -204,11 +194,7 @@ fn vtk_point_data(s: &mut String, markers: &[Marker]) {
     }
     let _ = writeln!(s, "POINT_DATA {}", markers.len());
     let scalar = |s: &mut String, name: &str, f: &dyn Fn(&Marker) -> f64| {
-        let _ = writeln!(s, "SCALARS {name} double 1");
-        let _ = writeln!(s, "LOOKUP_TABLE default");
-        for m in markers {
-            let _ = writeln!(s, "{:e}", f(m));
-        }
+        vtk::scalars(s, name, markers.iter().map(f));
     };
     scalar(s, "strength_magnitude_m3_s", &|m| m.strength_magnitude());
     scalar(s, "release_time_s", &|m| m.release_time_s);
@@ -227,7 +213,7 @@ pub fn wake_vtk(markers: &[Marker], title: &str) -> String {
     let n = markers.len();
     let mesh = WakeMesh::new(markers);
     let mut s = String::with_capacity(200 * (n + 1));
-    vtk_header(&mut s, title, "POLYDATA");
+    vtk::header(&mut s, title, "POLYDATA");
     vtk_points(&mut s, markers);
     if n > 0 {
         let _ = writeln!(s, "VERTICES {n} {}", 2 * n);
@@ -269,7 +255,7 @@ pub fn wake_vtk_unstructured(markers: &[Marker], title: &str) -> String {
         .flat_map(|l| l.windows(2).map(|w| [w[0], w[1]]))
         .collect();
     let mut s = String::with_capacity(220 * (n + 1));
-    vtk_header(&mut s, title, "UNSTRUCTURED_GRID");
+    vtk::header(&mut s, title, "UNSTRUCTURED_GRID");
     vtk_points(&mut s, markers);
     let cells = n + pieces.len() + mesh.quads.len();
     let size = 2 * n + 3 * pieces.len() + 5 * mesh.quads.len();
@@ -298,7 +284,7 @@ pub fn field_vtk(field: &FieldGrid, title: &str) -> String {
     let (ny, nz) = (field.plane.ny, field.plane.nz);
     let (dy, dz) = field.plane.spacing_m();
     let mut s = String::with_capacity(80 * (ny * nz + 1));
-    vtk_header(&mut s, title, "STRUCTURED_POINTS");
+    vtk::header(&mut s, title, "STRUCTURED_POINTS");
     let _ = writeln!(s, "DIMENSIONS 1 {ny} {nz}");
     let _ = writeln!(
         s,
@@ -317,20 +303,6 @@ pub fn field_vtk(field: &FieldGrid, title: &str) -> String {
         let _ = writeln!(s, "{w:e}");
     }
     s
-}
-
-/// VTK titles are one line of at most 256 characters.
-fn one_line(title: &str) -> String {
-    let t: String = title
-        .chars()
-        .map(|c| if c.is_control() { ' ' } else { c })
-        .take(255)
-        .collect();
-    if t.trim().is_empty() {
-        "wingbeat".into()
-    } else {
-        t
-    }
 }
 
 #[cfg(test)]

@@ -1,5 +1,5 @@
-//! The export dialog (`e`): what (solutions, kinematics, forces), format
-//! (CSV, JSON) and path (default `exports/` in the session directory). The
+//! The export dialog (`e`): what (solutions, kinematics, forces, postures,
+//! paths), format (CSV, JSON, VTK for postures and paths) and path (default `exports/` in the session directory). The
 //! bytes come from [`cli::export::render`], the code path of `wingbeat
 //! export`, and are written with [`session::write_atomic`].
 
@@ -16,8 +16,15 @@ use crate::study::results::StudyResults;
 use crate::tui::fmt::truncate;
 use crate::tui::theme::Theme;
 
-const WHATS: [What; 3] = [What::Solutions, What::Kinematics, What::Forces];
-const FORMATS: [Format; 2] = [Format::Csv, Format::Json];
+const WHATS: [What; 5] = [
+    What::Solutions,
+    What::Kinematics,
+    What::Forces,
+    What::Postures,
+    What::Paths,
+];
+const FORMATS: [Format; 3] = [Format::Csv, Format::Json, Format::Vtk];
+const FORMAT_NAMES: [&str; 3] = ["CSV", "JSON", "VTK"];
 
 /// Fields of the dialog.
 pub const FIELDS: usize = 4;
@@ -29,9 +36,9 @@ pub struct ExportDialog {
     pub session_dir: PathBuf,
     /// Session id (for the title).
     pub session_id: String,
-    /// Index into solutions / kinematics / forces.
+    /// Index into solutions / kinematics / forces / postures / paths.
     pub what: usize,
-    /// Index into CSV / JSON.
+    /// Index into CSV / JSON / VTK.
     pub format: usize,
     /// Solution id for kinematics and forces.
     pub solution: String,
@@ -53,6 +60,8 @@ fn what_name(w: What) -> &'static str {
         What::Wake => "wake",
         What::Field => "field",
         What::Tables => "tables",
+        What::Postures => "postures",
+        What::Paths => "paths",
     }
 }
 
@@ -259,12 +268,8 @@ impl ExportDialog {
         };
         let needs_solution = self.what() != What::Solutions;
         let mut lines = vec![
-            row(
-                0,
-                "what",
-                choice(0, &["solutions", "kinematics", "forces"], self.what),
-            ),
-            row(1, "format", choice(1, &["CSV", "JSON"], self.format)),
+            row(0, "what", choice(0, &WHATS.map(what_name), self.what)),
+            row(1, "format", choice(1, &FORMAT_NAMES, self.format)),
             row(
                 2,
                 "solution",

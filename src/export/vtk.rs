@@ -1,0 +1,166 @@
+//! Legacy VTK (ASCII) building blocks shared by the wake and wingbeat
+//! exports, and a writer for sets of polylines with point scalars.
+//!
+//! Numbers use Rust's shortest round-trip formatting in scientific notation
+//! (`1.25e-3`), which C, Python and VTK readers parse.
+//!
+//! [`Polylines::polydata`] writes `DATASET POLYDATA` with one `LINES` cell
+//! per polyline (what ParaView's legacy reader shows as lines);
+//! [`Polylines::unstructured`] writes the same points and data as an
+//! `UNSTRUCTURED_GRID` of two-point `VTK_LINE` (3) cells, for readers without
+//! POLYDATA or poly-line support (meshio).
+
+use std::fmt::Write;
+
+/// The four header lines of a legacy VTK file: version, title, `ASCII`,
+/// `DATASET …`.
+pub fn header(s: &mut String, title: &str, dataset: &str) {
+    let _ = writeln!(s, "# vtk DataFile Version 3.0");
+    let _ = writeln!(s, "{}", one_line(title));
+    let _ = writeln!(s, "ASCII");
+    let _ = writeln!(s, "DATASET {dataset}");
+}
+
+/// A `POINTS n double` section.
+pub fn points(s: &mut String, points: impl ExactSizeIterator<Item = [f64; 3]>) {
+    let _ = writeln!(s, "POINTS {} double", points.len());
+    for p in points {
+        let _ = writeln!(s, "{:e} {:e} {:e}", p[0], p[1], p[2]);
+    }
+}
+
+/// One `SCALARS name double 1` array with the default lookup table.
+pub fn scalars(s: &mut String, name: &str, values: impl Iterator<Item = f64>) {
+    let _ = writeln!(s, "SCALARS {name} double 1");
+    let _ = writeln!(s, "LOOKUP_TABLE default");
+    for v in values {
+        let _ = writeln!(s, "{v:e}");
+    }
+}
+
+/// VTK titles are one line of at most 256 characters.
+pub fn one_line(title: &str) -> String {
+    let t: String = title
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .take(255)
+        .collect();
+    if t.trim().is_empty() {
+        "wingbeat".into()
+    } else {
+        t
+    }
+}
+
+/// Points joined into polylines, with named scalars per point and per line.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Polylines {
+    /// Every point (m).
+    pub points: Vec<[f64; 3]>,
+    /// Each polyline as indices into [`Self::points`], in drawing order.
+    pub lines: Vec<Vec<usize>>,
+    /// Point scalars: name and one value per point.
+    pub point_scalars: Vec<(String, Vec<f64>)>,
+    /// Line scalars: name and one value per polyline.
+    pub line_scalars: Vec<(String, Vec<f64>)>,
+}
+
+impl Polylines {
+    /// Appends a polyline through `pts`; returns its index.
+    pub fn push_line(&mut self, pts: &[[f64; 3]]) -> usize {
+        let start = self.points.len();
+        self.points.extend_from_slice(pts);
+        self.lines.push((start..start + pts.len()).collect());
+        self.lines.len() - 1
+    }
+
+    fn data(&self, s: &mut String, cells_per_line: impl Fn(&[usize]) -> usize) {
+        if !self.point_scalars.is_empty() && !self.points.is_empty() {
+            let _ = writeln!(s, "POINT_DATA {}", self.points.len());
+            for (name, v) in &self.point_scalars {
+                scalars(s, name, v.iter().copied());
+            }
+        }
+        if !self.line_scalars.is_empty() && !self.lines.is_empty() {
+            let cells: usize = self.lines.iter().map(|l| cells_per_line(l)).sum();
+            let _ = writeln!(s, "CELL_DATA {cells}");
+            for (name, v) in &self.line_scalars {
+                let per_cell = self
+                    .lines
+                    .iter()
+                    .zip(v)
+                    .flat_map(|(l, &x)| std::iter::repeat_n(x, cells_per_line(l)));
+                scalars(s, name, per_cell);
+            }
+        }
+    }
+
+    /// Legacy VTK POLYDATA: `POINTS`, one `LINES` cell per polyline,
+    /// `POINT_DATA` and `CELL_DATA` scalars.
+    pub fn polydata(&self, title: &str) -> String {
+        let mut s = String::with_capacity(64 * (self.points.len() + 1));
+        header(&mut s, title, "POLYDATA");
+        points(&mut s, self.points.iter().copied());
+        if !self.lines.is_empty() {
+            let size: usize = self.lines.iter().map(|l| l.len() + 1).sum();
+            let _ = writeln!(s, "LINES {} {size}", self.lines.len());
+            for l in &self.lines {
+                let _ = write!(s, "{}", l.len());
+                for i in l {
+                    let _ = write!(s, " {i}");
+                }
+                s.push('\n');
+            }
+        }
+        self.data(&mut s, |_| 1);
+        s
+    }
+
+    /// The same points and data as a legacy UNSTRUCTURED_GRID of two-point
+    /// `VTK_LINE` cells (each polyline's pieces; line scalars repeat on them).
+    pub fn unstructured(&self, title: &str) -> String {
+        let pieces = |l: &[usize]| l.len().saturating_sub(1);
+        let mut s = String::with_capacity(80 * (self.points.len() + 1));
+        header(&mut s, title, "UNSTRUCTURED_GRID");
+        points(&mut s, self.points.iter().copied());
+        let cells: usize = self.lines.iter().map(|l| pieces(l)).sum();
+        let _ = writeln!(s, "CELLS {cells} {}", 3 * cells);
+        for l in &self.lines {
+            for w in l.windows(2) {
+                let _ = writeln!(s, "2 {} {}", w[0], w[1]);
+            }
+        }
+        let _ = writeln!(s, "CELL_TYPES {cells}");
+        for _ in 0..cells {
+            let _ = writeln!(s, "3");
+        }
+        self.data(&mut s, pieces);
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn polylines_count_points_lines_and_data() {
+        let mut p = Polylines::default();
+        p.push_line(&[[0.0; 3], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]]);
+        p.push_line(&[[0.0, 0.0, 1.0], [0.0, 1.0, 1.0]]);
+        p.point_scalars
+            .push(("phase".into(), vec![0.0, 0.1, 0.2, 0.3, 0.4]));
+        p.line_scalars.push(("posture".into(), vec![0.0, 1.0]));
+        let poly = p.polydata("a\ntitle");
+        assert!(poly.starts_with("# vtk DataFile Version 3.0\na title\nASCII\nDATASET POLYDATA\n"));
+        assert!(poly.contains("POINTS 5 double\n"));
+        assert!(poly.contains("LINES 2 7\n3 0 1 2\n2 3 4\n"));
+        assert!(poly.contains("POINT_DATA 5\nSCALARS phase double 1\n"));
+        assert!(poly.contains("CELL_DATA 2\n"));
+        let grid = p.unstructured("t");
+        assert!(grid.contains("CELLS 3 9\n2 0 1\n2 1 2\n2 3 4\nCELL_TYPES 3\n3\n3\n3\n"));
+        assert!(grid.contains(
+            "CELL_DATA 3\nSCALARS posture double 1\nLOOKUP_TABLE default\n0e0\n0e0\n1e0\n"
+        ));
+    }
+}
