@@ -9,6 +9,13 @@ use super::spec::StudySpec;
 /// Version of the results document; bump on incompatible changes.
 pub const RESULTS_SCHEMA_VERSION: u32 = 1;
 
+/// A number that JSON stores as `null` when it is not finite (serde_json
+/// writes NaN and ±∞ as `null`): read back as NaN, so a results file with a
+/// failed end point still opens.
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
 /// One optimised wingbeat (or a rejected end point, kept for debugging).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Solution {
@@ -18,32 +25,44 @@ pub struct Solution {
     /// Family number (from 1, lowest cost); 0 for rejected end points.
     pub family: usize,
     /// Mean mechanical power of the bird, both wings (W).
+    #[serde(deserialize_with = "nan_if_null")]
     pub power_w: f64,
     /// Mean mechanical power of one wing (W), as tabulated in the thesis.
+    #[serde(deserialize_with = "nan_if_null")]
     pub power_per_wing_w: f64,
     /// The study's cost (W, or J/m for the transport costs).
+    #[serde(deserialize_with = "nan_if_null")]
     pub cost: f64,
     /// Flight speed (m/s).
+    #[serde(deserialize_with = "nan_if_null")]
     pub speed_ms: f64,
     /// Wingbeat frequency (Hz).
+    #[serde(deserialize_with = "nan_if_null")]
     pub frequency_hz: f64,
     /// Elevation amplitude Φ (degrees).
+    #[serde(deserialize_with = "nan_if_null")]
     pub elevation_deg: f64,
     /// Pronation amplitude Θ (degrees).
+    #[serde(deserialize_with = "nan_if_null")]
     pub pronation_deg: f64,
     /// Stroke-plane angle γ (degrees).
+    #[serde(deserialize_with = "nan_if_null")]
     pub stroke_plane_deg: f64,
     /// Extension amplitude E.
+    #[serde(deserialize_with = "nan_if_null")]
     pub extension: f64,
     /// Downstroke ratio T_d.
+    #[serde(deserialize_with = "nan_if_null")]
     pub downstroke_ratio: f64,
     /// Advance ratio V / V_ref.
     pub advance_ratio: Option<f64>,
     /// Power loading |F̄| / P (N/W).
     pub power_loading_n_per_w: Option<f64>,
     /// Axial balance residual (N).
+    #[serde(deserialize_with = "nan_if_null")]
     pub fx_residual_n: f64,
     /// Normal balance residual (N).
+    #[serde(deserialize_with = "nan_if_null")]
     pub fz_residual_n: f64,
     /// The SQP met its KKT and feasibility tolerances.
     pub converged: bool,

@@ -15,6 +15,7 @@ use super::screens::export::ExportDialog;
 use super::screens::jobs::JobsScreen;
 use super::screens::launch::LaunchForm;
 use super::screens::presets::PresetsScreen;
+use super::screens::results::wingbeat::ANIMATION_TICK;
 use super::screens::results::ResultsScreen;
 use super::screens::sessions::{self, SessionsScreen};
 use super::store::{Clock, Store};
@@ -184,7 +185,12 @@ pub struct App {
     pub(super) in_flight: usize,
     pub(super) stash: Option<Overlay>,
     last_status: HashMap<String, Status>,
+    animation_ticks: u32,
 }
+
+/// Animation ticks per disk poll while the wingbeat plays and jobs run
+/// (8 × 125 ms: the usual once a second).
+pub const TICKS_PER_POLL: u32 = 8;
 
 impl App {
     /// A workbench over the sessions root `root`.
@@ -205,6 +211,7 @@ impl App {
             in_flight: 0,
             stash: None,
             last_status: HashMap::new(),
+            animation_ticks: 0,
         };
         app.refresh();
         if app.jobs.items.iter().any(|j| j.row.is_active()) {
@@ -261,10 +268,44 @@ impl App {
             || self.results.iter().any(|r| r.is_active())
     }
 
-    /// The periodic refresh while jobs run. Returns true if a redraw is due.
+    /// Whether the shown results view plays the wingbeat animation (only
+    /// with no dialog over it).
+    pub fn animating(&self) -> bool {
+        match (self.tab, &self.overlay) {
+            (Tab::Results(i), None) => self.results.get(i).is_some_and(|r| r.is_playing()),
+            _ => false,
+        }
+    }
+
+    /// How often the runtime should tick: animation frames while the
+    /// wingbeat plays, disk polls (about once a second) while jobs run,
+    /// else never.
+    pub fn tick_interval(&self) -> Option<std::time::Duration> {
+        if self.animating() {
+            Some(ANIMATION_TICK)
+        } else if self.needs_ticks() {
+            Some(super::event::TICK)
+        } else {
+            None
+        }
+    }
+
+    /// A tick: the next animation frame while playing (polling the disk on
+    /// every [`TICKS_PER_POLL`]-th), else the periodic refresh while jobs
+    /// run. Returns true if a redraw is due.
     pub fn on_tick(&mut self) -> bool {
+        let animated = self.animating();
+        if animated {
+            if let Tab::Results(i) = self.tab {
+                self.results[i].wingbeat.advance();
+            }
+            self.animation_ticks = self.animation_ticks.wrapping_add(1);
+            if self.animation_ticks % TICKS_PER_POLL != 0 {
+                return true;
+            }
+        }
         if !self.needs_ticks() {
-            return false;
+            return animated;
         }
         self.refresh();
         let now = self.store.now();

@@ -1,9 +1,10 @@
 //! The events the loop waits for, and the threads that produce them: key
-//! input, disk-poll ticks (about once a second, only while a job runs) and a
+//! input, ticks (disk polls about once a second while a job runs, animation
+//! frames while the wingbeat plays; none otherwise) and a
 //! cheap watch of the sessions root for jobs started from other terminals.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::Sender;
 use std::sync::Arc;
 use std::thread::{self, Thread};
@@ -55,18 +56,20 @@ pub fn spawn_input(tx: Sender<Event>) {
         });
 }
 
-/// Switches the tick thread between "poll jobs each second" and "watch
-/// the sessions root every few seconds".
+/// Switches the tick thread between "tick at an interval" (animation
+/// frames, or polling running jobs each second) and "watch the sessions
+/// root every few seconds".
 #[derive(Debug, Clone)]
 pub struct Ticker {
-    active: Arc<AtomicBool>,
+    interval_ms: Arc<AtomicU64>,
     thread: Option<Thread>,
 }
 
 impl Ticker {
-    /// Turns the per-second ticks on or off.
-    pub fn set_active(&self, on: bool) {
-        if self.active.swap(on, Ordering::SeqCst) != on {
+    /// Ticks every `interval` (at least 1 ms), or none at all.
+    pub fn set_interval(&self, interval: Option<Duration>) {
+        let ms = interval.map_or(0, |d| (d.as_millis() as u64).max(1));
+        if self.interval_ms.swap(ms, Ordering::SeqCst) != ms {
             if let Some(t) = &self.thread {
                 t.unpark();
             }
@@ -80,16 +83,17 @@ fn modified(root: &Path) -> Option<SystemTime> {
 
 /// Starts the tick thread for the sessions root `root`.
 pub fn spawn_ticker(tx: Sender<Event>, root: PathBuf) -> Ticker {
-    let active = Arc::new(AtomicBool::new(false));
-    let flag = active.clone();
+    let interval_ms = Arc::new(AtomicU64::new(0));
+    let flag = interval_ms.clone();
     let handle = thread::Builder::new()
         .name("wingbeat-ticks".into())
         .spawn(move || {
             let mut last = modified(&root);
             loop {
-                if flag.load(Ordering::SeqCst) {
-                    thread::park_timeout(TICK);
-                    if flag.load(Ordering::SeqCst) && tx.send(Event::Tick).is_err() {
+                let ms = flag.load(Ordering::SeqCst);
+                if ms > 0 {
+                    thread::park_timeout(Duration::from_millis(ms));
+                    if flag.load(Ordering::SeqCst) > 0 && tx.send(Event::Tick).is_err() {
                         return;
                     }
                 } else {
@@ -105,7 +109,7 @@ pub fn spawn_ticker(tx: Sender<Event>, root: PathBuf) -> Ticker {
             }
         });
     Ticker {
-        active,
+        interval_ms,
         thread: handle.ok().map(|h| h.thread().clone()),
     }
 }

@@ -26,6 +26,8 @@ pub enum Context {
     Histories,
     /// The sweep charts of a results view.
     Sweep,
+    /// The wingbeat pictures of a results view.
+    Wingbeat,
     /// Typing a list filter.
     Filter,
     /// The launch form.
@@ -53,6 +55,7 @@ impl Context {
             Context::Solutions => "Results: solutions",
             Context::Histories => "Results: time histories",
             Context::Sweep => "Results: sweep charts",
+            Context::Wingbeat => "Results: wingbeat pictures",
             Context::Filter => "Filtering a list",
             Context::Launch => "Launch form",
             Context::Export => "Export dialog",
@@ -124,6 +127,18 @@ pub enum Action {
     PrevPoint,
     /// Next sweep point.
     NextPoint,
+    /// Play or pause the wingbeat animation.
+    TogglePlay,
+    /// Next phase of the wingbeat pictures.
+    PhaseNext,
+    /// Previous phase of the wingbeat pictures.
+    PhasePrev,
+    /// Cycle the wingbeat projections (all, side, top, front).
+    CycleWingView,
+    /// Body axes ↔ still-air axes (the bird advancing at V).
+    ToggleAxes,
+    /// Mark the shown solution for side-by-side comparison (again: unmark).
+    MarkCompare,
     /// Close the current results tab.
     CloseTab,
     /// Answer yes.
@@ -264,8 +279,8 @@ pub static KEYS: &[Binding] = &[
     b!(&[Key::Up, Key::Ch('k')], "↑↓/jk", "move", "move the selection", Action::Up, &[C::Help], false),
     b!(&[Key::Down, Key::Ch('j')], "j", "down", "scroll down", Action::Down, &[C::Help], false),
     // Lists.
-    b!(&[Key::Up, Key::Ch('k')], "↑↓/jk", "move", "move the selection up / down (signal, chart)", Action::Up, &[C::List, C::Histories, C::Sweep], true),
-    b!(&[Key::Down, Key::Ch('j')], "j/↓", "down", "move the selection down", Action::Down, &[C::List, C::Histories, C::Sweep], false),
+    b!(&[Key::Up, Key::Ch('k')], "↑↓/jk", "move", "move the selection up / down (signal, chart)", Action::Up, &[C::List, C::Histories, C::Sweep, C::Wingbeat], true),
+    b!(&[Key::Down, Key::Ch('j')], "j/↓", "down", "move the selection down", Action::Down, &[C::List, C::Histories, C::Sweep, C::Wingbeat], false),
     b!(&[Key::PageUp], "PgUp", "page up", "one page up", Action::PageUp, &[C::List], false),
     b!(&[Key::PageDown], "PgDn", "page down", "one page down", Action::PageDown, &[C::List], false),
     b!(&[Key::Home, Key::Ch('g')], "g/Home", "top", "first row", Action::Top, &[C::List], false),
@@ -290,6 +305,13 @@ pub static KEYS: &[Binding] = &[
     b!(&[Key::Ch('4')], "4", "histories", "time histories of the selected solution", Action::View(3), &[C::Results], false),
     b!(&[Key::Ch('5')], "5", "sweep", "sweep charts", Action::View(4), &[C::Results], false),
     b!(&[Key::Ch('6')], "6", "wake", "wake", Action::View(5), &[C::Results], false),
+    b!(&[Key::Ch('7')], "7", "wingbeat", "wingbeat pictures of the selected solution", Action::View(6), &[C::Results], false),
+    b!(&[Key::Ch(' ')], "Space", "play", "play / pause the wingbeat animation", Action::TogglePlay, &[C::Wingbeat], true),
+    b!(&[Key::Ch('.')], ", .", "phase", "previous / next phase (1/32 beat; pauses)", Action::PhaseNext, &[C::Wingbeat], true),
+    b!(&[Key::Ch(',')], ",", "prev phase", "previous phase", Action::PhasePrev, &[C::Wingbeat], false),
+    b!(&[Key::Ch('v')], "v", "views", "side + top + front / side / top / front", Action::CycleWingView, &[C::Wingbeat], true),
+    b!(&[Key::Ch('f')], "f", "axes", "body axes ↔ still-air axes (the bird advancing at V)", Action::ToggleAxes, &[C::Wingbeat], true),
+    b!(&[Key::Ch('m')], "m", "compare", "mark the shown solution; select another to compare side by side", Action::MarkCompare, &[C::Wingbeat], true),
     b!(&[Key::Enter], "Enter", "histories", "time histories of the selected solution", Action::Open, &[C::Solutions], true),
     b!(&[Key::Ch('a')], "a", "rejected", "show / hide rejected end points", Action::ToggleRejected, &[C::Solutions], false),
     b!(&[Key::Ch('c')], "c", "chart", "sparklines ↔ full line chart of the selected signal", Action::ToggleChart, &[C::Histories], true),
@@ -355,6 +377,7 @@ pub fn help_sections(active: &[Context]) -> Vec<(Context, Vec<&'static Binding>)
         C::Solutions,
         C::Histories,
         C::Sweep,
+        C::Wingbeat,
         C::Export,
         C::Rename,
         C::Filter,

@@ -43,7 +43,7 @@ fn event_loop(
 ) -> io::Result<i32> {
     term.draw(|f| ui::draw(app, f))?;
     loop {
-        ticker.set_active(app.needs_ticks());
+        ticker.set_interval(app.tick_interval());
         // Block until something happens: no work at all while idle.
         let Ok(first) = rx.recv() else {
             return Ok(0);

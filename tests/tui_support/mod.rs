@@ -468,3 +468,53 @@ pub fn ctrl(app: &mut App, c: char) {
         crossterm::event::KeyModifiers::CONTROL,
     ));
 }
+
+/// A finished session for the wingbeat pictures: point 0 a hover (γ = −90°,
+/// E = 1: a horizontal stroke with the wing extended), point 1 the thesis's
+/// Table 4 cruise (retracted upstroke, E = 0.37), point 2 a non-flapping
+/// glide (f = 0).
+pub const WINGBEATS: &str = "20260301-080000-cruise-speed-sweep-eeee";
+
+impl Home {
+    /// Writes the [`WINGBEATS`] session.
+    pub fn wingbeats(&self) {
+        let id = WINGBEATS;
+        self.manifest(
+            id,
+            "wingbeat cases",
+            "cruise-speed-sweep",
+            "finished",
+            "2026-03-01T08:00:00Z",
+            Some("2026-03-01T08:00:01Z"),
+            Some("2026-03-01T08:10:00Z"),
+            Some(DEAD_PID),
+            json!([{ "key": "speeds", "value": "0,12.1,12" }]),
+        );
+        let cases = [
+            solution("0.1", 1, 30.0, 0.0, 12.0, 60.0, 30.0, -90.0, 1.0, 4),
+            solution("1.1", 1, 41.39, 12.1, 9.15, 55.0, 17.2, -15.5, 0.37, 3),
+            solution("2.1", 1, 5.0, 12.0, 0.0, 5.0, 0.0, -5.0, 1.0, 1),
+        ];
+        let points: Vec<Value> = cases
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                json!({
+                    "index": i,
+                    "condition": { "speed_ms": s["speed_ms"], "acceleration_ms2": 0.0, "descent_deg": 0.0 },
+                    "solutions": [s], "rejected": [],
+                    "families": [{ "id": 1, "best": s["id"], "members": [s["id"]], "power_w": s["power_w"], "cost": s["power_w"] }],
+                    "envelopes": [],
+                    "global": s,
+                    "starts": { "total": 4, "converged": 4, "refined": 1 }
+                })
+            })
+            .collect();
+        let summary = json!({ "kind": "speed-sweep", "power_curve": [], "v_mp_ms": null, "min_power_w": null, "v_mc_ms": null, "min_cost_of_transport_j_per_m": null });
+        self.write(
+            id,
+            "results",
+            &results("cruise-speed-sweep", id, points, summary),
+        );
+    }
+}

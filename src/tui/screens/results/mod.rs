@@ -7,6 +7,7 @@ mod solutions;
 mod sweep;
 mod tables;
 mod view;
+pub mod wingbeat;
 
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
@@ -18,15 +19,19 @@ use crate::tui::table::{ListState, Move};
 pub use histories::SIGNALS;
 pub use solutions::SolRow;
 
-/// The sub-views, in `1`…`6` order.
-pub const VIEWS: [&str; 6] = [
+/// The sub-views, in `1`…`7` order.
+pub const VIEWS: [&str; 7] = [
     "Solutions",
     "Families",
     "Envelopes",
     "Histories",
     "Sweep",
     "Wake",
+    "Wingbeat",
 ];
+
+/// Index of the wingbeat pictures view.
+pub const WINGBEAT: usize = 6;
 
 /// Index of the time-histories view.
 pub const HISTORIES: usize = 3;
@@ -62,6 +67,8 @@ pub struct ResultsScreen {
     pub sweep_chart: usize,
     /// Envelope band of the sweep charts (0: 1 %, 1: 3 %, 2: 5 %).
     pub band: usize,
+    /// The wingbeat pictures view.
+    pub wingbeat: wingbeat::WingbeatState,
 }
 
 impl ResultsScreen {
@@ -82,6 +89,7 @@ impl ResultsScreen {
             chart: false,
             sweep_chart: 0,
             band: 2,
+            wingbeat: wingbeat::WingbeatState::default(),
         };
         s.rebuild_rows();
         s
@@ -110,6 +118,7 @@ impl ResultsScreen {
             (slot, fresh) => {
                 *slot = fresh;
                 self.histories = None;
+                self.wingbeat.clear();
                 self.rebuild_rows();
                 if let Some(k) = keep {
                     self.list.select_key(&self.rows, &k, solutions::key);
@@ -207,6 +216,7 @@ impl ResultsScreen {
             1 => vec![Context::Results, Context::List, Context::Global],
             3 => vec![Context::Histories, Context::Results, Context::Global],
             4 => vec![Context::Sweep, Context::Results, Context::Global],
+            WINGBEAT => vec![Context::Wingbeat, Context::Results, Context::Global],
             _ => vec![Context::Results, Context::Global],
         }
     }
@@ -222,6 +232,23 @@ impl ResultsScreen {
         if self.view == HISTORIES {
             self.ensure_histories();
         }
+        self.ensure_wingbeat();
+    }
+
+    /// Computes the wingbeat pictures of the shown (and the compared)
+    /// solution if they are not there yet; only in the Wingbeat view.
+    pub fn ensure_wingbeat(&mut self) {
+        if self.view != WINGBEAT {
+            return;
+        }
+        let shown = self.histories_solution();
+        let results = self.data.as_ref().ok().and_then(|d| d.results.as_ref());
+        self.wingbeat.ensure(results, shown.as_deref());
+    }
+
+    /// Whether the wingbeat animation runs (it ticks only in its view).
+    pub fn is_playing(&self) -> bool {
+        self.view == WINGBEAT && self.wingbeat.playing
     }
 
     /// Handles a key-table action of the results view. Returns false if
@@ -229,6 +256,11 @@ impl ResultsScreen {
     pub fn apply(&mut self, action: Action) -> bool {
         let n = VIEWS.len();
         match action {
+            a if self.view == WINGBEAT && wingbeat::WingbeatState::handles(a) => {
+                let shown = self.histories_solution();
+                self.wingbeat.apply(a, shown.as_deref());
+                self.ensure_wingbeat();
+            }
             Action::NextView => self.set_view((self.view + 1) % n),
             Action::PrevView => self.set_view((self.view + n - 1) % n),
             Action::View(v) => self.set_view(v),
@@ -250,10 +282,12 @@ impl ResultsScreen {
             Action::PrevPoint => {
                 self.point = self.point.saturating_sub(1);
                 self.families = ListState::default();
+                self.ensure_wingbeat();
             }
             Action::NextPoint => {
                 self.point = (self.point + 1).min(self.point_count().saturating_sub(1));
                 self.families = ListState::default();
+                self.ensure_wingbeat();
             }
             a => {
                 let Some(m) = Move::of(a) else {
@@ -276,6 +310,10 @@ impl ResultsScreen {
             }
             3 => self.signal = step_index(self.signal, SIGNALS.len(), m),
             4 => self.sweep_chart = step_index(self.sweep_chart, sweep::chart_count(self), m),
+            WINGBEAT => {
+                self.list.step(&self.rows, m, solutions::key);
+                self.ensure_wingbeat();
+            }
             _ => {}
         }
     }

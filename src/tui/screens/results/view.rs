@@ -6,7 +6,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Gauge, Paragraph, Wrap};
 use ratatui::Frame;
 
-use super::{histories, solutions, sweep, tables, ResultsScreen, VIEWS};
+use super::{histories, solutions, sweep, tables, wingbeat, ResultsScreen, VIEWS, WINGBEAT};
 use crate::session::Status;
 use crate::tui::fmt::truncate;
 use crate::tui::store::SessionData;
@@ -59,6 +59,7 @@ pub fn render(s: &ResultsScreen, frame: &mut Frame, area: Rect, theme: &Theme) {
         1 => tables::render_families(s, frame, body, theme),
         2 => tables::render_envelopes(s, frame, body, theme),
         3 => histories::render(s, frame, body, theme),
+        WINGBEAT => wingbeat::render(s, frame, body, theme),
         _ => sweep::render(s, frame, body, theme),
     }
 }

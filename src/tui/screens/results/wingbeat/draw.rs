@@ -1,0 +1,407 @@
+//! Drawing the Wingbeat view: Braille canvases with equal scaling on both
+//! axes. A Braille cell is 2 × 4 dots and a terminal cell is about twice as
+//! tall as wide, so one dot is square: a canvas `W × H` cells shows
+//! `s W` by `2 s H` data units for a scale `s` (m per cell width).
+//!
+//! Downstroke and upstroke differ without colour: the downstroke is drawn
+//! with lines, the upstroke with dots spaced three dots apart; in colour the
+//! downstroke is cyan and the upstroke magenta. The current posture is
+//! yellow and carries a `●` at the tip; the eight faint postures carry
+//! their numbers 1–8 at the tip.
+
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::Color;
+use ratatui::symbols::Marker;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::canvas::{Canvas, Context, Line as Segment, Points};
+use ratatui::widgets::{Block, Borders, Paragraph, Wrap};
+use ratatui::Frame;
+
+use super::{Loaded, Picture, WingLayout, WingbeatState, FRAMES, POSTURES};
+use crate::model::geometry::{Point, Stroke};
+use crate::tui::fmt::truncate;
+use crate::tui::screens::results::ResultsScreen;
+use crate::tui::theme::Theme;
+
+/// A projection onto the screen: horizontal and vertical freestream axis and
+/// the sign of the horizontal one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum View {
+    /// Along y0 from the right side: x0 right, z0 up.
+    Side,
+    /// Along −z0 from above: x0 right, y0 up.
+    Top,
+    /// Along −x0 from ahead: y0 right (the left wing on the right), z0 up.
+    Front,
+}
+
+impl View {
+    fn axes(self) -> (usize, usize) {
+        match self {
+            View::Side => (0, 2),
+            View::Top => (0, 1),
+            View::Front => (1, 2),
+        }
+    }
+
+    fn title(self) -> &'static str {
+        match self {
+            View::Side => "side x→ z↑",
+            View::Top => "top x→ y↑",
+            View::Front => "front y→ z↑",
+        }
+    }
+
+    /// Whether the mirror (right) wing is drawn: it hides behind the left
+    /// one in the side view.
+    fn both_wings(self) -> bool {
+        self != View::Side
+    }
+
+    fn project(self, p: Point) -> (f64, f64) {
+        let (h, v) = self.axes();
+        (p[h], p[v])
+    }
+}
+
+/// Draws the view.
+pub fn render(s: &ResultsScreen, frame: &mut Frame, area: Rect, theme: &Theme) {
+    let w = &s.wingbeat;
+    let [info, legend, body] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Length(1),
+        Constraint::Fill(1),
+    ])
+    .areas(area);
+    frame.render_widget(Paragraph::new(status_line(w, theme)), info);
+    frame.render_widget(Paragraph::new(legend_line(w, theme)), legend);
+    let pictures: Vec<&Loaded> = w.shown.iter().chain(w.compared.iter()).collect();
+    if pictures.is_empty() {
+        frame.render_widget(
+            Paragraph::new(Line::styled(
+                "no solution to show (select one in the solutions view)",
+                theme.dim(),
+            ))
+            .block(panel(" Wingbeat ", theme)),
+            body,
+        );
+        return;
+    }
+    let ok: Vec<&Picture> = pictures
+        .iter()
+        .filter_map(|(_, p)| p.as_ref().ok())
+        .collect();
+    let extent = union(&ok);
+    let columns = Layout::horizontal(pictures.iter().map(|_| Constraint::Fill(1))).split(body);
+    for (column, (id, picture)) in columns.iter().zip(&pictures) {
+        match picture {
+            Ok(p) => picture_column(w, p, &extent, pictures.len() > 1, frame, *column, theme),
+            Err(e) => frame.render_widget(
+                Paragraph::new(Line::styled(e.clone(), theme.error()))
+                    .wrap(Wrap { trim: true })
+                    .block(panel(&format!(" Wingbeat · {id} "), theme)),
+                *column,
+            ),
+        }
+    }
+}
+
+fn panel<'a>(title: &str, theme: &Theme) -> Block<'a> {
+    Block::default()
+        .borders(Borders::ALL)
+        .title(title.to_string())
+        .border_style(theme.accent())
+}
+
+fn status_line(w: &WingbeatState, theme: &Theme) -> Line<'static> {
+    let phase = w.frame as f64 / FRAMES as f64;
+    let stroke = w
+        .shown
+        .as_ref()
+        .and_then(|(_, p)| p.as_ref().ok())
+        .map_or(Stroke::Held, |p| p.stroke(w.frame));
+    let play = if w.playing {
+        "▶ playing"
+    } else {
+        "❚❚ paused"
+    };
+    let axes = if w.still_air {
+        "still-air axes"
+    } else {
+        "body axes"
+    };
+    let mut spans = vec![
+        Span::styled(format!("phase {phase:.3} "), theme.header()),
+        Span::styled(format!("{} ", stroke.name()), theme.text()),
+        Span::styled(format!("· {play} · {axes}"), theme.dim()),
+    ];
+    match (&w.compare, &w.compared) {
+        (Some(c), Some(_)) => spans.push(Span::styled(format!(" · vs {c}"), theme.dim())),
+        (Some(c), None) => spans.push(Span::styled(format!(" · {c} marked"), theme.dim())),
+        _ => {}
+    }
+    Line::from(spans)
+}
+
+fn legend_line(w: &WingbeatState, theme: &Theme) -> Line<'static> {
+    let c = colours(theme);
+    let style = |col: Color| theme.text().fg(col);
+    let _ = w;
+    Line::from(vec![
+        Span::styled("── downstroke", style(c.down)),
+        Span::raw("  "),
+        Span::styled("··· upstroke", style(c.up)),
+        Span::raw("  "),
+        Span::styled("● now", style(c.now)),
+        Span::raw("  "),
+        Span::styled(
+            format!("1–{POSTURES} postures by phase, tip + wrist paths"),
+            theme.dim(),
+        ),
+    ])
+}
+
+/// Colours of the picture (plain `Reset` under `NO_COLOR`).
+struct Colours {
+    down: Color,
+    up: Color,
+    now: Color,
+    wrist: Color,
+}
+
+fn colours(theme: &Theme) -> Colours {
+    let pick = |c: Color| if theme.color { c } else { Color::Reset };
+    Colours {
+        down: pick(Color::Cyan),
+        up: pick(Color::Magenta),
+        now: pick(Color::Yellow),
+        wrist: pick(Color::DarkGray),
+    }
+}
+
+fn union(pictures: &[&Picture]) -> [[f64; 2]; 3] {
+    let mut e = [[f64::INFINITY, f64::NEG_INFINITY]; 3];
+    for p in pictures {
+        for (axis, range) in e.iter_mut().enumerate() {
+            range[0] = range[0].min(p.extent[axis][0]);
+            range[1] = range[1].max(p.extent[axis][1]);
+        }
+    }
+    e
+}
+
+fn picture_column(
+    w: &WingbeatState,
+    p: &Picture,
+    extent: &[[f64; 2]; 3],
+    compact: bool,
+    frame: &mut Frame,
+    area: Rect,
+    theme: &Theme,
+) {
+    let draw = |view: View, frame: &mut Frame, r: Rect| {
+        let title = format!(" {} · {} ", view.title(), p.summary);
+        let title = truncate(&title, r.width.saturating_sub(2) as usize);
+        canvas(w, p, extent, view, &title, frame, r, theme);
+    };
+    match w.layout {
+        WingLayout::Side => draw(View::Side, frame, area),
+        WingLayout::Top => draw(View::Top, frame, area),
+        WingLayout::Front => draw(View::Front, frame, area),
+        // In still-air axes the beat stretches along x0: side and top view
+        // stacked, full width. In body axes the three views side by side.
+        WingLayout::All if w.still_air => {
+            let [left, right] = if compact {
+                [area, Rect::default()]
+            } else {
+                Layout::horizontal([Constraint::Fill(2), Constraint::Fill(1)]).areas(area)
+            };
+            let [side, top] =
+                Layout::vertical([Constraint::Fill(1), Constraint::Fill(1)]).areas(left);
+            draw(View::Side, frame, side);
+            draw(View::Top, frame, top);
+            if right.width > 0 {
+                draw(View::Front, frame, right);
+            }
+        }
+        WingLayout::All => {
+            let views: &[View] = if compact {
+                &[View::Side, View::Top]
+            } else {
+                &[View::Side, View::Top, View::Front]
+            };
+            let cells = Layout::horizontal(views.iter().map(|_| Constraint::Fill(1))).split(area);
+            for (view, cell) in views.iter().zip(cells.iter()) {
+                draw(*view, frame, *cell);
+            }
+        }
+    }
+}
+
+/// Bounds `[lo, hi]` on both screen axes with one scale: data units per
+/// dot equal horizontally and vertically (5 % margin).
+fn equal_bounds(extent: &[[f64; 2]; 3], view: View, cols: u16, rows: u16) -> ([f64; 2], [f64; 2]) {
+    let (h, v) = view.axes();
+    let span = |r: [f64; 2]| (r[1] - r[0]).max(1e-3);
+    let mid = |r: [f64; 2]| 0.5 * (r[0] + r[1]);
+    let (cols, rows) = (f64::from(cols.max(1)), f64::from(rows.max(1)));
+    // Metres per cell width: a cell is one unit wide and two tall.
+    let scale = 1.05 * (span(extent[h]) / cols).max(span(extent[v]) / (2.0 * rows));
+    let (hc, vc) = (mid(extent[h]), mid(extent[v]));
+    (
+        [hc - 0.5 * scale * cols, hc + 0.5 * scale * cols],
+        [vc - scale * rows, vc + scale * rows],
+    )
+}
+
+/// Points every `step` along the polyline `pts` (a dotted line).
+fn dotted(pts: &[(f64, f64)], step: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut carry = 0.0;
+    for pair in pts.windows(2) {
+        let ((x0, y0), (x1, y1)) = (pair[0], pair[1]);
+        let len = ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt();
+        let mut t = carry;
+        while t <= len {
+            let f = if len > 0.0 { t / len } else { 0.0 };
+            out.push((x0 + f * (x1 - x0), y0 + f * (y1 - y0)));
+            t += step;
+        }
+        carry = t - len;
+    }
+    out
+}
+
+/// Draws `pts` as lines (solid) or dots three dots apart (dotted).
+fn stroke_line(ctx: &mut Context, pts: &[(f64, f64)], solid: bool, dot: f64, color: Color) {
+    if solid {
+        for pair in pts.windows(2) {
+            let ((x1, y1), (x2, y2)) = (pair[0], pair[1]);
+            ctx.draw(&Segment::new(x1, y1, x2, y2, color));
+        }
+    } else {
+        ctx.draw(&Points {
+            coords: &dotted(pts, 3.0 * dot),
+            color,
+        });
+    }
+}
+
+fn mirror(p: Point) -> Point {
+    [p[0], -p[1], p[2]]
+}
+
+#[allow(clippy::too_many_arguments)]
+fn canvas(
+    w: &WingbeatState,
+    p: &Picture,
+    extent: &[[f64; 2]; 3],
+    view: View,
+    title: &str,
+    frame: &mut Frame,
+    area: Rect,
+    theme: &Theme,
+) {
+    let block = panel(title, theme);
+    let inner = block.inner(area);
+    let (xb, yb) = equal_bounds(extent, view, inner.width, inner.height);
+    // Data units per Braille dot (two dots per cell width).
+    let dot = (xb[1] - xb[0]) / (2.0 * f64::from(inner.width.max(1)));
+    let c = colours(theme);
+    let sides: &[fn(Point) -> Point] = if view.both_wings() {
+        &[|q| q, mirror]
+    } else {
+        &[|q| q]
+    };
+    let style_of = |s: Stroke| match s {
+        Stroke::Upstroke => (false, c.up),
+        _ => (true, c.down),
+    };
+    let paint = |ctx: &mut Context| {
+        // Faint numbered postures.
+        for n in 0..POSTURES {
+            let f = &p.frames[n * FRAMES / POSTURES];
+            let (solid, color) = style_of(f.stroke);
+            for side in sides {
+                let outline: Vec<(f64, f64)> = f
+                    .outline()
+                    .into_iter()
+                    .map(|q| view.project(side(q)))
+                    .collect();
+                stroke_line(ctx, &outline, solid, dot, color);
+            }
+        }
+        ctx.layer();
+        // Tip and wrist paths, split where the half-stroke changes.
+        for side in sides {
+            for (pick, wrist) in [(0usize, false), (1, true)] {
+                let at = |i: usize| {
+                    let s = &p.paths[i % p.paths.len()];
+                    view.project(side(if pick == 0 { s.tip } else { s.wrist }))
+                };
+                let n = p.paths.len();
+                let last = if p.flapping && !w.still_air { n } else { n - 1 };
+                for i in 0..last {
+                    let (solid, color) = style_of(p.paths[i].stroke);
+                    let color = if wrist { c.wrist } else { color };
+                    stroke_line(ctx, &[at(i), at(i + 1)], solid, dot, color);
+                }
+            }
+        }
+        ctx.layer();
+        // The current posture, and the numbers of the faint ones.
+        let now = &p.frames[w.frame % p.frames.len()];
+        for side in sides {
+            let outline: Vec<(f64, f64)> = now
+                .outline()
+                .into_iter()
+                .map(|q| view.project(side(q)))
+                .collect();
+            stroke_line(ctx, &outline, true, dot, c.now);
+        }
+        for n in 0..POSTURES {
+            let (x, y) = view.project(p.frames[n * FRAMES / POSTURES].pose.tip);
+            ctx.print(x, y, Span::styled((n + 1).to_string(), theme.dim()));
+        }
+        let (x, y) = view.project(now.pose.tip);
+        ctx.print(x, y, Span::styled("●", theme.key()));
+    };
+    frame.render_widget(
+        Canvas::default()
+            .block(block)
+            .marker(Marker::Braille)
+            .x_bounds(xb)
+            .y_bounds(yb)
+            .paint(paint),
+        area,
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equal_bounds_give_square_dots() {
+        let extent = [[-0.1, 0.3], [0.0, 0.32], [-0.2, 0.2]];
+        for view in [View::Side, View::Top, View::Front] {
+            let (cols, rows) = (40u16, 12u16);
+            let (xb, yb) = equal_bounds(&extent, view, cols, rows);
+            // Metres per dot: 2 dots per cell across, 4 per cell down.
+            let across = (xb[1] - xb[0]) / (2.0 * f64::from(cols));
+            let down = (yb[1] - yb[0]) / (4.0 * f64::from(rows));
+            assert!((across - down).abs() < 1e-12 * across, "{view:?}");
+            let (h, v) = view.axes();
+            assert!(xb[0] <= extent[h][0] && xb[1] >= extent[h][1]);
+            assert!(yb[0] <= extent[v][0] && yb[1] >= extent[v][1]);
+        }
+    }
+
+    #[test]
+    fn dotted_lines_are_evenly_spaced() {
+        let pts = dotted(&[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0)], 0.25);
+        assert_eq!(pts.len(), 9);
+        assert_eq!(pts[4], (1.0, 0.0));
+        assert_eq!(pts[8], (1.0, 1.0));
+    }
+}
