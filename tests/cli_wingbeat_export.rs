@@ -1,0 +1,321 @@
+//! `wingbeat export --what postures|paths` and `wingbeat eval --paths` as a
+//! script uses them: CSV columns, JSON, legacy VTK read back by VTK's own
+//! reader (ParaView's) and meshio when python3 has them, and bad input.
+
+mod tui_support;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use tui_support::{Home, WINGBEATS};
+use wingbeat::export::wingbeat::{paths_polylines, postures_polylines};
+use wingbeat::model::geometry::{PathFrame, WingGeometry};
+use wingbeat::model::{Bird, Kinematics, Resolution};
+
+fn wingbeat(home: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wingbeat"))
+        .args(args)
+        .env("WINGBEAT_HOME", home)
+        .output()
+        .expect("run wingbeat")
+}
+
+fn home() -> Home {
+    let h = Home::empty();
+    h.wingbeats();
+    h
+}
+
+fn export(h: &Home, extra: &[&str]) -> (Output, String) {
+    let out_path = h.dir.path().join("out.file");
+    let mut args = vec!["export", WINGBEATS, "--out", out_path.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let out = wingbeat(h.dir.path(), &args);
+    let text = std::fs::read_to_string(&out_path).unwrap_or_default();
+    (out, text)
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn rows(csv: &str) -> Vec<Vec<String>> {
+    csv.lines()
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+/// Stations of the outline: 33 element boundaries and the wrist.
+const STATIONS: usize = 34;
+
+#[test]
+fn postures_csv_has_one_row_per_instant_and_station() {
+    let h = home();
+    let (out, csv) = export(&h, &["--what", "postures", "--solution", "1.1"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let r = rows(&csv);
+    assert_eq!(
+        r[0].join(","),
+        "posture,phase,time_s,stroke,elevation_deg,pronation_deg,extension,span_m,chord_m,\
+         le_x_m,le_y_m,le_z_m,qc_x_m,qc_y_m,qc_z_m,te_x_m,te_y_m,te_z_m"
+    );
+    assert_eq!(r.len(), 1 + 8 * STATIONS);
+    // Posture 0 at phase 0 (top of the downstroke); posture 4 at phase ½ upstroke.
+    assert_eq!((r[1][0].as_str(), r[1][3].as_str()), ("0", "downstroke"));
+    assert_eq!(r[1 + 4 * STATIONS][3], "upstroke");
+    let num = |s: &str| s.parse::<f64>().unwrap();
+    // The root station's quarter chord is the shoulder (the origin in body axes).
+    for c in 12..15 {
+        assert_eq!(num(&r[1][c]), 0.0);
+    }
+    // The wrist row is at w = (1 − h) l* = 0.0832 m.
+    assert!(r[1..STATIONS + 1]
+        .iter()
+        .any(|row| (num(&row[7]) - 0.0832).abs() < 1e-12));
+}
+
+#[test]
+fn paths_csv_and_json_of_a_hover_in_both_frames() {
+    let h = home();
+    let (out, csv) = export(
+        &h,
+        &["--what", "paths", "--solution", "0.1", "--instants", "40"],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let r = rows(&csv);
+    assert_eq!(r[0][..4].join(","), "sample,phase,time_s,stroke");
+    assert_eq!(r[0][13], "tip_radius_m");
+    assert_eq!(r.len(), 41);
+    for row in &r[1..] {
+        // Hover with E = 1: the tip stays at l* from the shoulder.
+        assert!((row[13].parse::<f64>().unwrap() - 0.32).abs() < 1e-9);
+    }
+    let (out, json) = export(
+        &h,
+        &[
+            "--what",
+            "paths",
+            "--solution",
+            "1.1",
+            "--format",
+            "json",
+            "--frame",
+            "still-air",
+        ],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["info"]["frame"]["kind"], "flight-path");
+    assert_eq!(v["info"]["frame"]["speed_ms"], 12.1);
+    let samples = v["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 100);
+    // In still air the shoulder advances at V: x0 = V t.
+    let last = &samples[99];
+    let (t, x) = (
+        last["time_s"].as_f64().unwrap(),
+        last["shoulder"][0].as_f64().unwrap(),
+    );
+    assert!((x - 12.1 * t).abs() < 1e-12);
+    let (out, json) = export(&h, &["--what", "postures", "--format", "json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(
+        v["info"]["source"], "0.1",
+        "default: the best of the first point"
+    );
+    assert_eq!(v["postures"].as_array().unwrap().len(), 8);
+    assert_eq!(
+        v["postures"][0]["pose"]["stations"]
+            .as_array()
+            .unwrap()
+            .len(),
+        STATIONS
+    );
+}
+
+#[test]
+fn bad_instants_and_solutions_exit_2_naming_the_input() {
+    let h = home();
+    for (extra, needle) in [
+        (
+            vec!["--what", "postures", "--instants", "0"],
+            "--instants 0",
+        ),
+        (
+            vec!["--what", "paths", "--instants", "1"],
+            "allowed: 2–100000",
+        ),
+        (
+            vec!["--what", "postures", "--solution", "7.1"],
+            "no solution `7.1`",
+        ),
+    ] {
+        let (out, _) = export(&h, &extra);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains(needle), "{extra:?}: {}", stderr(&out));
+    }
+}
+
+#[test]
+fn eval_writes_tip_and_wrist_paths() {
+    let h = home();
+    let file = h.dir.path().join("paths.csv");
+    let out = wingbeat(
+        h.dir.path(),
+        &[
+            "eval",
+            "--speed",
+            "12.1",
+            "--frequency",
+            "9.15",
+            "--elevation",
+            "55",
+            "--pronation",
+            "17.2",
+            "--stroke-plane",
+            "-15.5",
+            "--extension",
+            "0.37",
+            "--timesteps",
+            "64",
+            "--paths",
+            file.to_str().unwrap(),
+        ],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let r = rows(&std::fs::read_to_string(&file).unwrap());
+    assert_eq!(r.len(), 65);
+    assert_eq!(r[0][4..7].join(","), "tip_x_m,tip_y_m,tip_z_m");
+    // Mid-downstroke (sample 16): fully extended, tip at l*.
+    assert!((r[17][13].parse::<f64>().unwrap() - 0.32).abs() < 1e-12);
+}
+
+fn python_has(module: &str) -> bool {
+    Command::new("python3")
+        .args(["-c", &format!("import {module}")])
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false)
+}
+
+fn python(script: &str, files: &[&Path]) -> Vec<String> {
+    let out = Command::new("python3")
+        .arg("-c")
+        .arg(script)
+        .args(files)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "python: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(str::to_string)
+        .collect()
+}
+
+/// The CLI's POLYDATA files through VTK's legacy reader (ParaView's), when
+/// python3 has `vtk`; otherwise a note.
+#[test]
+fn vtk_exports_read_back_with_vtks_reader() {
+    if !python_has("vtk") {
+        eprintln!("note: python3 without vtk; skipping the VTK reader check (pip install vtk)");
+        return;
+    }
+    let h = home();
+    let dir = h.dir.path();
+    let postures = dir.join("postures.vtk");
+    let paths = dir.join("paths.vtk");
+    for (what, file) in [("postures", &postures), ("paths", &paths)] {
+        let out = wingbeat(
+            dir,
+            &[
+                "export",
+                WINGBEATS,
+                "--what",
+                what,
+                "--solution",
+                "1.1",
+                "--format",
+                "vtk",
+                "--out",
+                file.to_str().unwrap(),
+            ],
+        );
+        assert!(out.status.success(), "{}", stderr(&out));
+    }
+    let script = r#"
+import sys, vtk
+for f in sys.argv[1:]:
+    r = vtk.vtkPolyDataReader()
+    r.SetFileName(f)
+    r.ReadAllScalarsOn()  # as ParaView does; by default only the first SCALARS is read
+    r.Update()
+    d = r.GetOutput()
+    pd = d.GetPointData()
+    names = sorted(pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays()))
+    cd = d.GetCellData()
+    cnames = sorted(cd.GetArrayName(i) for i in range(cd.GetNumberOfArrays()))
+    ph = pd.GetArray("phase").GetRange()
+    print(d.GetNumberOfPoints(), d.GetNumberOfLines(), ",".join(names), ",".join(cnames), ph[0], ph[1])
+"#;
+    let lines = python(script, &[&postures, &paths]);
+    // 8 closed outlines of 2 × 34 + 1 points.
+    assert_eq!(
+        lines[0],
+        format!(
+            "{} 8 phase downstroke,phase,posture 0.0 0.875",
+            8 * (2 * STATIONS + 1)
+        )
+    );
+    // Tip and wrist, 100 samples each, closed over the beat.
+    assert_eq!(lines[1], "202 2 downstroke,phase point 0.0 0.99");
+}
+
+/// The same polylines as an UNSTRUCTURED_GRID through meshio (which reads
+/// legacy VTK only in that form), when python3 has it.
+#[test]
+fn polylines_read_back_with_meshio() {
+    if !python_has("meshio") {
+        eprintln!("note: python3 without meshio; skipping (pip install meshio)");
+        return;
+    }
+    let bird = Bird::pigeon();
+    let g = WingGeometry::new(&bird, Resolution::default()).unwrap();
+    let k = Kinematics {
+        frequency_hz: 9.15,
+        elevation_deg: 55.0,
+        pronation_deg: 17.2,
+        stroke_plane_deg: -15.5,
+        extension: 0.37,
+        downstroke_ratio: 0.5,
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let postures = dir.path().join("postures.vtk");
+    let paths = dir.path().join("paths.vtk");
+    std::fs::write(
+        &postures,
+        postures_polylines(&g.postures(&k, 8, PathFrame::Body)).unstructured("postures"),
+    )
+    .unwrap();
+    std::fs::write(
+        &paths,
+        paths_polylines(&g.paths(&k, 100, PathFrame::still_air(12.1)), false).unstructured("p"),
+    )
+    .unwrap();
+    let script = r#"
+import sys, meshio
+for f in sys.argv[1:]:
+    m = meshio.read(f)
+    lines = sum(len(c.data) for c in m.cells if c.type == "line")
+    print(len(m.points), lines, ",".join(sorted(m.point_data)), ",".join(sorted(m.cell_data)))
+"#;
+    let lines = python(script, &[&postures, &paths]);
+    assert_eq!(
+        lines[0],
+        format!("{} {} phase downstroke,phase,posture", 8 * 69, 8 * 68)
+    );
+    assert_eq!(lines[1], "200 198 downstroke,phase point");
+}
