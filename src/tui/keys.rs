@@ -319,7 +319,7 @@ pub static KEYS: &[Binding] = &[
     b!(&[Key::Ch('['), Key::Ch('p')], "[ ]", "point", "previous / next sweep point", Action::PrevPoint, &[C::Results], true),
     b!(&[Key::Ch(']'), Key::Ch('N')], "]", "next point", "next sweep point", Action::NextPoint, &[C::Results], false),
     b!(&[Key::Ch('w')], "w", "close tab", "close this results tab", Action::CloseTab, &[C::Results], false),
-    b!(&[Key::Ch('e')], "e", "export", "export solutions, kinematics or forces", Action::Export, &[C::Results, C::Sessions, C::Jobs], true),
+    b!(&[Key::Ch('e')], "e", "export", "export solutions, kinematics, forces, postures or paths", Action::Export, &[C::Results, C::Sessions, C::Jobs], true),
     // Everywhere.
     b!(&[Key::Tab], "Tab", "tab", "next tab (Shift-Tab: previous)", Action::NextTab, &[C::Global], true),
     b!(&[Key::BackTab], "S-Tab", "prev tab", "previous tab", Action::PrevTab, &[C::Global], false),
