@@ -65,8 +65,8 @@ fn postures_csv_has_one_row_per_instant_and_station() {
     assert_eq!(r[1 + 4 * STATIONS][3], "upstroke");
     let num = |s: &str| s.parse::<f64>().unwrap();
     // The root station's quarter chord is the shoulder (the origin in body axes).
-    for c in 12..15 {
-        assert_eq!(num(&r[1][c]), 0.0);
+    for qc in &r[1][12..15] {
+        assert_eq!(num(qc), 0.0);
     }
     // The wrist row is at w = (1 − h) l* = 0.0832 m.
     assert!(r[1..STATIONS + 1]
