@@ -111,8 +111,7 @@ impl Picture {
         Picture {
             id: wing.id.clone(),
             summary: format!(
-                "{} · V {} m/s · f {} Hz · Φ {}° · Θ {}° · γ {}° · E {} · T_d {}",
-                wing.id,
+                "V {} m/s · f {} Hz · Φ {}° · Θ {}° · γ {}° · E {} · T_d {}",
                 short(wing.condition.speed_ms),
                 short(k.frequency_hz),
                 short(k.elevation_deg),
@@ -190,7 +189,7 @@ impl WingbeatState {
             Action::TogglePlay
                 | Action::PhaseNext
                 | Action::PhasePrev
-                | Action::CycleWingView
+                | Action::CycleProjection
                 | Action::ToggleAxes
                 | Action::MarkCompare
         )
@@ -223,7 +222,7 @@ impl WingbeatState {
                 self.playing = false;
                 self.frame = (self.frame + FRAMES - 1) % FRAMES;
             }
-            Action::CycleWingView => self.layout = self.layout.next(),
+            Action::CycleProjection => self.layout = self.layout.next(),
             Action::ToggleAxes => {
                 self.still_air = !self.still_air;
                 self.clear();

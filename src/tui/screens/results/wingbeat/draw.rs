@@ -1,7 +1,6 @@
 //! Drawing the Wingbeat view: Braille canvases with equal scaling on both
-//! axes. A Braille cell is 2 × 4 dots and a terminal cell is about twice as
-//! tall as wide, so one dot is square: a canvas `W × H` cells shows
-//! `s W` by `2 s H` data units for a scale `s` (m per cell width).
+//! axes ([`equal_bounds`]: one dot is square, one metre the same length
+//! across and up the screen).
 //!
 //! Downstroke and upstroke differ without colour: the downstroke is drawn
 //! with lines, the upstroke with dots spaced three dots apart; in colour the
@@ -19,49 +18,20 @@ use ratatui::Frame;
 
 use super::{Loaded, Picture, WingLayout, WingbeatState, FRAMES, POSTURES};
 use crate::model::geometry::{Point, Stroke};
+use crate::tui::canvas::{equal_bounds, Projection};
 use crate::tui::fmt::truncate;
 use crate::tui::screens::results::ResultsScreen;
 use crate::tui::theme::Theme;
 
-/// A projection onto the screen: horizontal and vertical freestream axis and
-/// the sign of the horizontal one.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum View {
-    /// Along y0 from the right side: x0 right, z0 up.
-    Side,
-    /// Along −z0 from above: x0 right, y0 up.
-    Top,
-    /// Along −x0 from ahead: y0 right (the left wing on the right), z0 up.
-    Front,
+/// Title of a view: its name and screen axes (`side x0→ z0↑`).
+fn title(view: Projection) -> String {
+    let (across, up) = view.axis_names();
+    format!("{} {across}→ {up}↑", view.name())
 }
 
-impl View {
-    fn axes(self) -> (usize, usize) {
-        match self {
-            View::Side => (0, 2),
-            View::Top => (0, 1),
-            View::Front => (1, 2),
-        }
-    }
-
-    fn title(self) -> &'static str {
-        match self {
-            View::Side => "side x→ z↑",
-            View::Top => "top x→ y↑",
-            View::Front => "front y→ z↑",
-        }
-    }
-
-    /// Whether the mirror (right) wing is drawn: it hides behind the left
-    /// one in the side view.
-    fn both_wings(self) -> bool {
-        self != View::Side
-    }
-
-    fn project(self, p: Point) -> (f64, f64) {
-        let (h, v) = self.axes();
-        (p[h], p[v])
-    }
+/// Screen coordinates of `p`.
+fn project(view: Projection, p: Point) -> (f64, f64) {
+    view.project(&p)
 }
 
 /// Draws the view.
@@ -199,15 +169,15 @@ fn picture_column(
     area: Rect,
     theme: &Theme,
 ) {
-    let draw = |view: View, frame: &mut Frame, r: Rect| {
-        let title = format!(" {} · {} ", view.title(), p.summary);
+    let draw = |view: Projection, frame: &mut Frame, r: Rect| {
+        let title = format!(" {} · {} · {} ", p.id, title(view), p.summary);
         let title = truncate(&title, r.width.saturating_sub(2) as usize);
         canvas(w, p, extent, view, &title, frame, r, theme);
     };
     match w.layout {
-        WingLayout::Side => draw(View::Side, frame, area),
-        WingLayout::Top => draw(View::Top, frame, area),
-        WingLayout::Front => draw(View::Front, frame, area),
+        WingLayout::Side => draw(Projection::Side, frame, area),
+        WingLayout::Top => draw(Projection::Top, frame, area),
+        WingLayout::Front => draw(Projection::Front, frame, area),
         // In still-air axes the beat stretches along x0: side and top view
         // stacked, full width. In body axes the three views side by side.
         WingLayout::All if w.still_air => {
@@ -218,17 +188,17 @@ fn picture_column(
             };
             let [side, top] =
                 Layout::vertical([Constraint::Fill(1), Constraint::Fill(1)]).areas(left);
-            draw(View::Side, frame, side);
-            draw(View::Top, frame, top);
+            draw(Projection::Side, frame, side);
+            draw(Projection::Top, frame, top);
             if right.width > 0 {
-                draw(View::Front, frame, right);
+                draw(Projection::Front, frame, right);
             }
         }
         WingLayout::All => {
-            let views: &[View] = if compact {
-                &[View::Side, View::Top]
+            let views: &[Projection] = if compact {
+                &[Projection::Side, Projection::Top]
             } else {
-                &[View::Side, View::Top, View::Front]
+                &[Projection::Side, Projection::Top, Projection::Front]
             };
             let cells = Layout::horizontal(views.iter().map(|_| Constraint::Fill(1))).split(area);
             for (view, cell) in views.iter().zip(cells.iter()) {
@@ -238,20 +208,11 @@ fn picture_column(
     }
 }
 
-/// Bounds `[lo, hi]` on both screen axes with one scale: data units per
-/// dot equal horizontally and vertically (5 % margin).
-fn equal_bounds(extent: &[[f64; 2]; 3], view: View, cols: u16, rows: u16) -> ([f64; 2], [f64; 2]) {
-    let (h, v) = view.axes();
-    let span = |r: [f64; 2]| (r[1] - r[0]).max(1e-3);
-    let mid = |r: [f64; 2]| 0.5 * (r[0] + r[1]);
-    let (cols, rows) = (f64::from(cols.max(1)), f64::from(rows.max(1)));
-    // Metres per cell width: a cell is one unit wide and two tall.
-    let scale = 1.05 * (span(extent[h]) / cols).max(span(extent[v]) / (2.0 * rows));
-    let (hc, vc) = (mid(extent[h]), mid(extent[v]));
-    (
-        [hc - 0.5 * scale * cols, hc + 0.5 * scale * cols],
-        [vc - scale * rows, vc + scale * rows],
-    )
+/// Equal-scale canvas bounds of the box `extent` seen in `view`.
+fn bounds(extent: &[[f64; 2]; 3], view: Projection, area: Rect) -> ([f64; 2], [f64; 2]) {
+    let lo = project(view, [extent[0][0], extent[1][0], extent[2][0]]);
+    let hi = project(view, [extent[0][1], extent[1][1], extent[2][1]]);
+    equal_bounds(area, [lo.0, hi.0], [lo.1, hi.1])
 }
 
 /// Points every `step` along the polyline `pts` (a dotted line).
@@ -296,7 +257,7 @@ fn canvas(
     w: &WingbeatState,
     p: &Picture,
     extent: &[[f64; 2]; 3],
-    view: View,
+    view: Projection,
     title: &str,
     frame: &mut Frame,
     area: Rect,
@@ -304,11 +265,11 @@ fn canvas(
 ) {
     let block = panel(title, theme);
     let inner = block.inner(area);
-    let (xb, yb) = equal_bounds(extent, view, inner.width, inner.height);
+    let (xb, yb) = bounds(extent, view, inner);
     // Data units per Braille dot (two dots per cell width).
     let dot = (xb[1] - xb[0]) / (2.0 * f64::from(inner.width.max(1)));
     let c = colours(theme);
-    let sides: &[fn(Point) -> Point] = if view.both_wings() {
+    let sides: &[fn(Point) -> Point] = if view != Projection::Side {
         &[|q| q, mirror]
     } else {
         &[|q| q]
@@ -326,7 +287,7 @@ fn canvas(
                 let outline: Vec<(f64, f64)> = f
                     .outline()
                     .into_iter()
-                    .map(|q| view.project(side(q)))
+                    .map(|q| project(view, side(q)))
                     .collect();
                 stroke_line(ctx, &outline, solid, dot, color);
             }
@@ -337,7 +298,7 @@ fn canvas(
             for (pick, wrist) in [(0usize, false), (1, true)] {
                 let at = |i: usize| {
                     let s = &p.paths[i % p.paths.len()];
-                    view.project(side(if pick == 0 { s.tip } else { s.wrist }))
+                    project(view, side(if pick == 0 { s.tip } else { s.wrist }))
                 };
                 let n = p.paths.len();
                 let last = if p.flapping && !w.still_air { n } else { n - 1 };
@@ -355,15 +316,15 @@ fn canvas(
             let outline: Vec<(f64, f64)> = now
                 .outline()
                 .into_iter()
-                .map(|q| view.project(side(q)))
+                .map(|q| project(view, side(q)))
                 .collect();
             stroke_line(ctx, &outline, true, dot, c.now);
         }
         for n in 0..POSTURES {
-            let (x, y) = view.project(p.frames[n * FRAMES / POSTURES].pose.tip);
+            let (x, y) = project(view, p.frames[n * FRAMES / POSTURES].pose.tip);
             ctx.print(x, y, Span::styled((n + 1).to_string(), theme.dim()));
         }
-        let (x, y) = view.project(now.pose.tip);
+        let (x, y) = project(view, now.pose.tip);
         ctx.print(x, y, Span::styled("●", theme.key()));
     };
     frame.render_widget(
@@ -382,18 +343,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn equal_bounds_give_square_dots() {
+    fn bounds_contain_the_box_in_every_view() {
         let extent = [[-0.1, 0.3], [0.0, 0.32], [-0.2, 0.2]];
-        for view in [View::Side, View::Top, View::Front] {
-            let (cols, rows) = (40u16, 12u16);
-            let (xb, yb) = equal_bounds(&extent, view, cols, rows);
-            // Metres per dot: 2 dots per cell across, 4 per cell down.
-            let across = (xb[1] - xb[0]) / (2.0 * f64::from(cols));
-            let down = (yb[1] - yb[0]) / (4.0 * f64::from(rows));
-            assert!((across - down).abs() < 1e-12 * across, "{view:?}");
-            let (h, v) = view.axes();
-            assert!(xb[0] <= extent[h][0] && xb[1] >= extent[h][1]);
-            assert!(yb[0] <= extent[v][0] && yb[1] >= extent[v][1]);
+        for view in Projection::ALL {
+            let (xb, yb) = bounds(&extent, view, Rect::new(0, 0, 40, 12));
+            let (lo, hi) = (
+                project(view, [-0.1, 0.0, -0.2]),
+                project(view, [0.3, 0.32, 0.2]),
+            );
+            assert!(xb[0] <= lo.0 && xb[1] >= hi.0, "{view:?}");
+            assert!(yb[0] <= lo.1 && yb[1] >= hi.1, "{view:?}");
         }
     }
 
