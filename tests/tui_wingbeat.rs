@@ -117,3 +117,26 @@ fn play_pause_and_phase_steps() {
     press(&mut app, KeyCode::Char('?'));
     assert!(!app.animating());
 }
+
+#[test]
+fn no_color_draws_the_pictures_without_colours() {
+    let (_home, mut app) = wingbeat_of(1);
+    app.theme = wingbeat::tui::Theme::plain();
+    let mut t = ratatui::Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
+    t.draw(|f| wingbeat::tui::ui::draw(&app, f)).unwrap();
+    let buffer = t.backend().buffer();
+    let mut braille = 0;
+    for cell in buffer.content() {
+        assert_eq!(cell.fg, ratatui::style::Color::Reset, "{:?}", cell.symbol());
+        assert_eq!(cell.bg, ratatui::style::Color::Reset);
+        braille += usize::from(
+            cell.symbol()
+                .chars()
+                .any(|c| ('\u{2801}'..='\u{28ff}').contains(&c)),
+        );
+    }
+    assert!(
+        braille > 100,
+        "the pictures are drawn ({braille} Braille cells)"
+    );
+}
