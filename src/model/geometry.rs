@@ -35,7 +35,7 @@ use super::rotation;
 use super::variant::Resolution;
 
 mod paths;
-pub use paths::{PathSample, Posture, Stroke};
+pub use paths::{PathPoint, PathSample, Posture, Stroke};
 
 /// A position or vector in freestream axes `[x0, y0, z0]` (m).
 pub type Point = [f64; 3];
@@ -322,67 +322,6 @@ impl WingGeometry {
         let stations: Vec<f64> = (0..=n).map(|j| j as f64 * self.elements.width_m).collect();
         self.pose(kinematics, phase, &stations, frame)
     }
-
-    /// Path of the point at span `r`, chordwise offset `ξ`, over one beat at
-    /// `samples` phases `p_n = n/samples` (no repeated end point, the model's
-    /// time points when `samples = N_t`), in `frame`.
-    pub fn beat_path(
-        &self,
-        kinematics: &Kinematics,
-        span_m: f64,
-        chord_offset_m: f64,
-        samples: usize,
-        frame: PathFrame,
-    ) -> Vec<PathPoint> {
-        (0..samples)
-            .map(|n| {
-                let phase = n as f64 / samples as f64;
-                let o = self.orientation_at(kinematics, phase);
-                let time_s = time_of_phase(kinematics, phase);
-                PathPoint {
-                    phase,
-                    time_s,
-                    position: frame.apply(self.point(&o, span_m, chord_offset_m), time_s),
-                }
-            })
-            .collect()
-    }
-
-    /// Path of the point at span `r`, chordwise offset `ξ` at arbitrary times
-    /// (s; phase `f t` modulo 1), in `frame`. For a non-flapping wing the
-    /// point is fixed in body axes.
-    pub fn path_at_times(
-        &self,
-        kinematics: &Kinematics,
-        span_m: f64,
-        chord_offset_m: f64,
-        times_s: &[f64],
-        frame: PathFrame,
-    ) -> Vec<PathPoint> {
-        times_s
-            .iter()
-            .map(|&t| {
-                let phase = phase_of_time(kinematics, t);
-                let o = self.orientation_at(kinematics, phase);
-                PathPoint {
-                    phase,
-                    time_s: t,
-                    position: frame.apply(self.point(&o, span_m, chord_offset_m), t),
-                }
-            })
-            .collect()
-    }
-}
-
-/// One sample of a point's path.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct PathPoint {
-    /// Wingbeat phase `t/T` in `[0, 1)`.
-    pub phase: f64,
-    /// Time (s).
-    pub time_s: f64,
-    /// Position (m).
-    pub position: Point,
 }
 
 /// Time of phase `p` in the first beat: `p / f`, or 0 for a non-flapping wing.

@@ -1,5 +1,5 @@
-//! Pictures of one wingbeat: the wing's postures at `n` instants and the
-//! wingtip and wrist paths, with a downstroke / upstroke flag per instant.
+//! Paths and pictures of one wingbeat: the path of any wing point, the
+//! wing's postures at `n` instants and the wingtip and wrist paths, with a downstroke / upstroke flag per instant.
 //! Pure geometry from the kinematics (eqs 11–13, 37, 69–71); no physics.
 //!
 //! Instants are `p_i = i/n`, `i = 0…n−1` (periodic, no repeated end point;
@@ -10,7 +10,7 @@
 
 use serde::Serialize;
 
-use super::{PathFrame, Point, WingGeometry, WingPose};
+use super::{phase_of_time, time_of_phase, PathFrame, Point, WingGeometry, WingPose};
 use crate::model::kinematics::Kinematics;
 
 /// Which half of the wingbeat an instant belongs to.
@@ -139,6 +139,69 @@ impl WingGeometry {
                     tip: pose.tip,
                     wrist: pose.wrist,
                     shoulder: pose.shoulder,
+                }
+            })
+            .collect()
+    }
+}
+
+/// One sample of a point's path.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PathPoint {
+    /// Wingbeat phase `t/T` in `[0, 1)`.
+    pub phase: f64,
+    /// Time (s).
+    pub time_s: f64,
+    /// Position (m).
+    pub position: Point,
+}
+
+impl WingGeometry {
+    /// Path of the point at span `r`, chordwise offset `ξ`, over one beat at
+    /// `samples` phases `p_n = n/samples` (no repeated end point, the model's
+    /// time points when `samples = N_t`), in `frame`.
+    pub fn beat_path(
+        &self,
+        kinematics: &Kinematics,
+        span_m: f64,
+        chord_offset_m: f64,
+        samples: usize,
+        frame: PathFrame,
+    ) -> Vec<PathPoint> {
+        (0..samples)
+            .map(|n| {
+                let phase = n as f64 / samples as f64;
+                let o = self.orientation_at(kinematics, phase);
+                let time_s = time_of_phase(kinematics, phase);
+                PathPoint {
+                    phase,
+                    time_s,
+                    position: frame.apply(self.point(&o, span_m, chord_offset_m), time_s),
+                }
+            })
+            .collect()
+    }
+
+    /// Path of the point at span `r`, chordwise offset `ξ` at arbitrary times
+    /// (s; phase `f t` modulo 1), in `frame`. For a non-flapping wing the
+    /// point is fixed in body axes.
+    pub fn path_at_times(
+        &self,
+        kinematics: &Kinematics,
+        span_m: f64,
+        chord_offset_m: f64,
+        times_s: &[f64],
+        frame: PathFrame,
+    ) -> Vec<PathPoint> {
+        times_s
+            .iter()
+            .map(|&t| {
+                let phase = phase_of_time(kinematics, t);
+                let o = self.orientation_at(kinematics, phase);
+                PathPoint {
+                    phase,
+                    time_s: t,
+                    position: frame.apply(self.point(&o, span_m, chord_offset_m), t),
                 }
             })
             .collect()
