@@ -140,3 +140,21 @@ fn no_color_draws_the_pictures_without_colours() {
         "the pictures are drawn ({braille} Braille cells)"
     );
 }
+
+#[test]
+fn export_dialog_writes_postures_as_vtk() {
+    let (home, mut app) = wingbeat_of(1);
+    press(&mut app, KeyCode::Char('e'));
+    for _ in 0..3 {
+        press(&mut app, KeyCode::Right); // solutions → kinematics → forces → postures
+    }
+    press(&mut app, KeyCode::Down);
+    press(&mut app, KeyCode::Right);
+    press(&mut app, KeyCode::Right); // CSV → JSON → VTK
+    press(&mut app, KeyCode::Enter);
+    let file = home.session_dir(WINGBEATS).join("exports/postures-1.1.vtk");
+    let text = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{e}: {:?}", app.message));
+    assert!(text
+        .starts_with("# vtk DataFile Version 3.0\nwingbeat postures of 1.1 (body axes, metres)\n"));
+    assert!(text.contains("DATASET POLYDATA\n") && text.contains("\nLINES 8 "));
+}
