@@ -216,3 +216,43 @@ impl StudyResults {
             .find(|s| s.id == id)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_rejected_end_point_with_non_finite_power_reads_back() {
+        let s = Solution {
+            id: "1.r5".into(),
+            family: 0,
+            power_w: f64::NAN,
+            power_per_wing_w: f64::NAN,
+            cost: f64::INFINITY,
+            speed_ms: 6.0,
+            frequency_hz: 41.7,
+            elevation_deg: 37.5,
+            pronation_deg: 10.0,
+            stroke_plane_deg: -30.0,
+            extension: 0.5,
+            downstroke_ratio: 0.5,
+            advance_ratio: None,
+            power_loading_n_per_w: None,
+            fx_residual_n: -0.09,
+            fz_residual_n: -3.924,
+            converged: false,
+            feasible: false,
+            stage: "search".into(),
+            iterations: 1,
+            evaluations: 9,
+            stop: "EvaluationFailed".into(),
+            starts: 0,
+        };
+        let text = serde_json::to_string(&s).unwrap();
+        assert!(text.contains("\"power_w\":null"), "{text}");
+        let back: Solution = serde_json::from_str(&text).unwrap();
+        assert!(back.power_w.is_nan() && back.cost.is_nan());
+        assert_eq!(back.speed_ms, 6.0);
+        assert_eq!(back.fz_residual_n, -3.924);
+    }
+}
