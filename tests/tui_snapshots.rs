@@ -202,7 +202,7 @@ fn results_tables_of_a_scan_and_of_a_study() {
     snap("tables_scan_scrolled", &home, &app);
     let home = Home::with_fixtures();
     let mut app = open(&home, SWEEP);
-    type_str(&mut app, "7");
+    type_str(&mut app, "8");
     snap("tables_sweep", &home, &app);
 }
 

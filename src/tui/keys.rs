@@ -28,6 +28,8 @@ pub enum Context {
     Sweep,
     /// The wake view of a results view.
     Wake,
+    /// The wingbeat pictures of a results view.
+    Wingbeat,
     /// The tables view of a results view.
     Tables,
     /// Typing a list filter.
@@ -58,6 +60,7 @@ impl Context {
             Context::Histories => "Results: time histories",
             Context::Sweep => "Results: sweep charts",
             Context::Wake => "Results: wake",
+            Context::Wingbeat => "Results: wingbeat pictures",
             Context::Tables => "Results: tables",
             Context::Filter => "Filtering a list",
             Context::Launch => "Launch form",
@@ -136,6 +139,16 @@ pub enum Action {
     PrevPoint,
     /// Next sweep point.
     NextPoint,
+    /// Play or pause the wingbeat animation.
+    TogglePlay,
+    /// Next phase of the wingbeat pictures.
+    PhaseNext,
+    /// Previous phase of the wingbeat pictures.
+    PhasePrev,
+    /// Body axes ↔ still-air axes (the bird advancing at V).
+    ToggleAxes,
+    /// Mark the shown solution for side-by-side comparison (again: unmark).
+    MarkCompare,
     /// Close the current results tab.
     CloseTab,
     /// Answer yes.
@@ -276,8 +289,8 @@ pub static KEYS: &[Binding] = &[
     b!(&[Key::Up, Key::Ch('k')], "↑↓/jk", "move", "move the selection", Action::Up, &[C::Help], false),
     b!(&[Key::Down, Key::Ch('j')], "j", "down", "scroll down", Action::Down, &[C::Help], false),
     // Lists.
-    b!(&[Key::Up, Key::Ch('k')], "↑↓/jk", "move", "move the selection up / down (signal, chart, wake case)", Action::Up, &[C::List, C::Histories, C::Sweep, C::Wake, C::Tables], true),
-    b!(&[Key::Down, Key::Ch('j')], "j/↓", "down", "move the selection down", Action::Down, &[C::List, C::Histories, C::Sweep, C::Wake, C::Tables], false),
+    b!(&[Key::Up, Key::Ch('k')], "↑↓/jk", "move", "move the selection up / down (signal, chart, wake case, solution, table row)", Action::Up, &[C::List, C::Histories, C::Sweep, C::Wake, C::Wingbeat, C::Tables], true),
+    b!(&[Key::Down, Key::Ch('j')], "j/↓", "down", "move the selection down", Action::Down, &[C::List, C::Histories, C::Sweep, C::Wake, C::Wingbeat, C::Tables], false),
     b!(&[Key::PageUp], "PgUp", "page up", "one page up", Action::PageUp, &[C::List, C::Tables], false),
     b!(&[Key::PageDown], "PgDn", "page down", "one page down", Action::PageDown, &[C::List, C::Tables], false),
     b!(&[Key::Home, Key::Ch('g')], "g/Home", "top", "first row", Action::Top, &[C::List], false),
@@ -302,7 +315,14 @@ pub static KEYS: &[Binding] = &[
     b!(&[Key::Ch('4')], "4", "histories", "time histories of the selected solution", Action::View(3), &[C::Results], false),
     b!(&[Key::Ch('5')], "5", "sweep", "sweep charts", Action::View(4), &[C::Results], false),
     b!(&[Key::Ch('6')], "6", "wake", "wake markers and vorticity heat map", Action::View(5), &[C::Results], false),
-    b!(&[Key::Ch('7')], "7", "tables", "the study's tables and checked statements", Action::View(6), &[C::Results], false),
+    b!(&[Key::Ch('7')], "7", "wingbeat", "wingbeat pictures of the selected solution", Action::View(6), &[C::Results], false),
+    b!(&[Key::Ch(' ')], "Space", "play", "play / pause the wingbeat animation", Action::TogglePlay, &[C::Wingbeat], true),
+    b!(&[Key::Ch('.')], ", .", "phase", "previous / next phase (1/32 beat; pauses)", Action::PhaseNext, &[C::Wingbeat], true),
+    b!(&[Key::Ch(',')], ",", "prev phase", "previous phase", Action::PhasePrev, &[C::Wingbeat], false),
+    b!(&[Key::Ch('v')], "v", "views", "side + top + front / side / top / front", Action::CycleProjection, &[C::Wingbeat], true),
+    b!(&[Key::Ch('f')], "f", "axes", "body axes ↔ still-air axes (the bird advancing at V)", Action::ToggleAxes, &[C::Wingbeat], true),
+    b!(&[Key::Ch('m')], "m", "compare", "mark the shown solution; select another to compare side by side", Action::MarkCompare, &[C::Wingbeat], true),
+    b!(&[Key::Ch('8')], "8", "tables", "the study's tables and checked statements", Action::View(7), &[C::Results], false),
     b!(&[Key::Enter], "Enter", "histories", "time histories of the selected solution", Action::Open, &[C::Solutions], true),
     b!(&[Key::Ch('a')], "a", "rejected", "show / hide rejected end points", Action::ToggleRejected, &[C::Solutions], false),
     b!(&[Key::Ch('c')], "c", "chart", "sparklines ↔ full line chart of the selected signal", Action::ToggleChart, &[C::Histories], true),
@@ -313,7 +333,7 @@ pub static KEYS: &[Binding] = &[
     b!(&[Key::Ch('['), Key::Ch('p')], "[ ]", "point", "previous / next sweep point", Action::PrevPoint, &[C::Results], true),
     b!(&[Key::Ch(']'), Key::Ch('N')], "]", "next point", "next sweep point", Action::NextPoint, &[C::Results], false),
     b!(&[Key::Ch('w')], "w", "close tab", "close this results tab", Action::CloseTab, &[C::Results], false),
-    b!(&[Key::Ch('e')], "e", "export", "export solutions, kinematics, forces, tables, wake or field", Action::Export, &[C::Results, C::Sessions, C::Jobs], true),
+    b!(&[Key::Ch('e')], "e", "export", "export solutions, histories, tables, wake, field, wingbeat", Action::Export, &[C::Results, C::Sessions, C::Jobs], true),
     // Everywhere.
     b!(&[Key::Tab], "Tab", "tab", "next tab (Shift-Tab: previous)", Action::NextTab, &[C::Global], true),
     b!(&[Key::BackTab], "S-Tab", "prev tab", "previous tab", Action::PrevTab, &[C::Global], false),
@@ -371,6 +391,9 @@ pub fn help_sections(active: &[Context]) -> Vec<(Context, Vec<&'static Binding>)
         C::Solutions,
         C::Histories,
         C::Sweep,
+        C::Wake,
+        C::Wingbeat,
+        C::Tables,
         C::Export,
         C::Rename,
         C::Filter,
@@ -394,6 +417,20 @@ pub fn help_sections(active: &[Context]) -> Vec<(Context, Vec<&'static Binding>)
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Regression: the wake, wingbeat and tables contexts were missing from
+    /// the help overlay's list, so their keys were not explained.
+    #[test]
+    fn help_explains_every_context_that_has_keys() {
+        let shown: Vec<Context> = help_sections(&[]).into_iter().map(|(c, _)| c).collect();
+        for b in KEYS {
+            for c in b.contexts {
+                if *c != Context::Help {
+                    assert!(shown.contains(c), "{c:?} ({}) is not in the help", b.label);
+                }
+            }
+        }
+    }
 
     fn key(code: KeyCode) -> KeyEvent {
         KeyEvent::new(code, KeyModifiers::NONE)

@@ -9,6 +9,7 @@ mod sweep;
 mod tables;
 mod view;
 mod wake;
+pub mod wingbeat;
 
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
@@ -22,16 +23,20 @@ use crate::tui::wake_data::{self, WakeCase};
 pub use histories::SIGNALS;
 pub use solutions::SolRow;
 
-/// The sub-views, in `1`…`7` order.
-pub const VIEWS: [&str; 7] = [
+/// The sub-views, in `1`…`8` order.
+pub const VIEWS: [&str; 8] = [
     "Solutions",
     "Families",
     "Envelopes",
     "Histories",
     "Sweep",
     "Wake",
+    "Wingbeat",
     "Tables",
 ];
+
+/// Index of the wingbeat pictures view.
+pub const WINGBEAT: usize = 6;
 
 /// Index of the time-histories view.
 pub const HISTORIES: usize = 3;
@@ -40,7 +45,7 @@ pub const HISTORIES: usize = 3;
 pub const WAKE: usize = 5;
 
 /// Index of the tables view.
-pub const TABLES: usize = 6;
+pub const TABLES: usize = 7;
 
 /// State of one session's results view.
 #[derive(Debug, Clone)]
@@ -73,6 +78,8 @@ pub struct ResultsScreen {
     pub sweep_chart: usize,
     /// Envelope band of the sweep charts (0: 1 %, 1: 3 %, 2: 5 %).
     pub band: usize,
+    /// The wingbeat pictures view.
+    pub wingbeat: wingbeat::WingbeatState,
     /// The stored wakes, once the wake view was opened (empty: none).
     pub wake: Option<Result<Vec<WakeCase>, String>>,
     /// Selected wake case.
@@ -105,6 +112,7 @@ impl ResultsScreen {
             chart: false,
             sweep_chart: 0,
             band: 2,
+            wingbeat: wingbeat::WingbeatState::default(),
             wake: None,
             wake_case: 0,
             wake_projection: Projection::Side,
@@ -144,6 +152,7 @@ impl ResultsScreen {
             (slot, fresh) => {
                 *slot = fresh;
                 self.histories = None;
+                self.wingbeat.clear();
                 self.wake = None;
                 if self.view == WAKE {
                     self.ensure_wake();
@@ -277,6 +286,7 @@ impl ResultsScreen {
             3 => vec![Context::Histories, Context::Results, Context::Global],
             4 => vec![Context::Sweep, Context::Results, Context::Global],
             WAKE => vec![Context::Wake, Context::Results, Context::Global],
+            WINGBEAT => vec![Context::Wingbeat, Context::Results, Context::Global],
             TABLES => vec![Context::Tables, Context::Results, Context::Global],
             _ => vec![Context::Results, Context::Global],
         }
@@ -296,6 +306,23 @@ impl ResultsScreen {
         if self.view == WAKE {
             self.ensure_wake();
         }
+        self.ensure_wingbeat();
+    }
+
+    /// Computes the wingbeat pictures of the shown (and the compared)
+    /// solution if they are not there yet; only in the Wingbeat view.
+    pub fn ensure_wingbeat(&mut self) {
+        if self.view != WINGBEAT {
+            return;
+        }
+        let shown = self.histories_solution();
+        let results = self.data.as_ref().ok().and_then(|d| d.results.as_ref());
+        self.wingbeat.ensure(results, shown.as_deref());
+    }
+
+    /// Whether the wingbeat animation runs (it ticks only in its view).
+    pub fn is_playing(&self) -> bool {
+        self.view == WINGBEAT && self.wingbeat.playing
     }
 
     /// Handles a key-table action of the results view. Returns false if
@@ -303,6 +330,11 @@ impl ResultsScreen {
     pub fn apply(&mut self, action: Action) -> bool {
         let n = VIEWS.len();
         match action {
+            a if self.view == WINGBEAT && wingbeat::WingbeatState::handles(a) => {
+                let shown = self.histories_solution();
+                self.wingbeat.apply(a, shown.as_deref());
+                self.ensure_wingbeat();
+            }
             Action::NextView => self.set_view((self.view + 1) % n),
             Action::PrevView => self.set_view((self.view + n - 1) % n),
             Action::View(v) => self.set_view(v),
@@ -334,10 +366,12 @@ impl ResultsScreen {
             Action::PrevPoint => {
                 self.point = self.point.saturating_sub(1);
                 self.families = ListState::default();
+                self.ensure_wingbeat();
             }
             Action::NextPoint => {
                 self.point = (self.point + 1).min(self.point_count().saturating_sub(1));
                 self.families = ListState::default();
+                self.ensure_wingbeat();
             }
             a => {
                 let Some(m) = Move::of(a) else {
@@ -363,6 +397,10 @@ impl ResultsScreen {
             WAKE => {
                 self.wake_case = step_index(self.wake_case, self.wake_case_count(), m);
                 self.wake_plane = 0;
+            }
+            WINGBEAT => {
+                self.list.step(&self.rows, m, solutions::key);
+                self.ensure_wingbeat();
             }
             TABLES => {
                 let rows = self

@@ -7,7 +7,8 @@ use ratatui::widgets::{Block, Borders, Gauge, Paragraph, Wrap};
 use ratatui::Frame;
 
 use super::{
-    histories, solutions, study_tables, sweep, tables, wake, ResultsScreen, TABLES, VIEWS, WAKE,
+    histories, solutions, study_tables, sweep, tables, wake, wingbeat, ResultsScreen, TABLES,
+    VIEWS, WAKE, WINGBEAT,
 };
 use crate::session::Status;
 use crate::tui::fmt::truncate;
@@ -58,6 +59,7 @@ pub fn render(s: &ResultsScreen, frame: &mut Frame, area: Rect, theme: &Theme) {
         2 => tables::render_envelopes(s, frame, body, theme),
         3 => histories::render(s, frame, body, theme),
         WAKE => wake::render(s, frame, body, theme),
+        WINGBEAT => wingbeat::render(s, frame, body, theme),
         TABLES => study_tables::render(s, frame, body, theme),
         _ => sweep::render(s, frame, body, theme),
     }
