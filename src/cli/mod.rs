@@ -5,11 +5,15 @@ pub mod bench;
 pub mod error;
 pub mod eval;
 pub mod export;
+pub mod merge;
 pub mod output;
 pub mod presets;
 pub mod progress;
 pub mod run;
+pub mod shard_run;
 pub mod show;
+pub mod slurm;
+pub mod slurm_script;
 pub mod wake_run;
 
 use clap::{Parser, Subcommand};
@@ -38,6 +42,10 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Run a study preset headless into a session.
     Run(run::RunArgs),
+    /// Combine the shard sessions of one study (`run --shard I/N`) into one session.
+    Merge(merge::MergeArgs),
+    /// Write (and with --submit, submit) SLURM job-array scripts for a sharded study.
+    Slurm(slurm::SlurmArgs),
     /// List the saved sessions.
     Sessions {
         /// Print one JSON document.
@@ -71,6 +79,8 @@ pub fn main() -> i32 {
         Some(Command::Presets { json }) => presets::run(*json),
         Some(Command::Eval(args)) => eval::run(args),
         Some(Command::Run(args)) => run::run(args),
+        Some(Command::Merge(args)) => merge::run(args),
+        Some(Command::Slurm(args)) => slurm::run(args),
         Some(Command::Sessions { json }) => show::sessions(*json),
         Some(Command::Show { session, json }) => show::show(session, *json),
         Some(Command::Export(args)) => export::run(args),

@@ -13,7 +13,7 @@ use crate::preset;
 use crate::session::{self, NewSession, Override, Session, Status};
 use crate::study::results::StudyResults;
 use crate::study::run::{
-    run_study, Checkpoints, ProgressUpdate, RunControl, StudyError, UnitRecord,
+    run_study, BirdResolver, Checkpoints, ProgressUpdate, RunControl, StudyError, UnitRecord,
 };
 use crate::study::spec::StudySpec;
 
@@ -49,6 +49,9 @@ pub struct RunArgs {
     /// Wake studies with --from: the solution id (default: the best of the first point).
     #[arg(long)]
     pub solution: Option<String>,
+    /// Compute only shard I of N of the search (0 ≤ I < N), for `wingbeat merge`.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
     /// Internal: this process is the detached worker.
     #[arg(long, hide = true)]
     pub worker: bool,
@@ -182,15 +185,19 @@ pub(super) fn session_error(e: session::SessionError) -> CliError {
     }
 }
 
+/// Refuse a `--threads` count outside 1–1024.
+pub(super) fn check_threads(threads: Option<usize>) -> CliResult {
+    match threads {
+        Some(t) if !(1..=1024).contains(&t) => Err(CliError::BadInput(format!(
+            "--threads {t} is out of range (allowed: 1 ≤ --threads ≤ 1024)"
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// Run `wingbeat run`.
 pub fn run(args: &RunArgs) -> CliResult {
-    if let Some(t) = args.threads {
-        if !(1..=1024).contains(&t) {
-            return Err(CliError::BadInput(format!(
-                "--threads {t} is out of range (allowed: 1 ≤ --threads ≤ 1024)"
-            )));
-        }
-    }
+    check_threads(args.threads)?;
     let root = session::sessions_root().map_err(session_error)?;
     let (session, spec) = if args.resume {
         let which = args.session.as_deref().ok_or_else(|| {
@@ -206,13 +213,16 @@ pub fn run(args: &RunArgs) -> CliResult {
             .map(|o| format!("{}={}", o.key, o.value))
             .collect();
         let (spec, _) = build_any(&manifest.study, None, &sets)?;
-        if !args.set.is_empty() || args.bird.is_some() {
+        if !args.set.is_empty() || args.bird.is_some() || args.shard.is_some() {
             return Err(CliError::BadInput(
-                "--resume takes the study and overrides from the session; drop --set/--bird".into(),
+                "--resume takes the study, overrides and shard from the session; drop --set/--bird/--shard".into(),
             ));
         }
         if manifest.status == Status::Finished {
             eprintln!("session {} is already finished", session.id());
+            if manifest.shard.is_some() {
+                return Ok(()); // a shard has no results of its own
+            }
             return print_results(&session, args.json);
         }
         if !args.worker && session.is_live().map_err(session_error)? {
@@ -248,8 +258,14 @@ pub fn run(args: &RunArgs) -> CliResult {
         let (spec, overrides) = build_any(&args.study, args.bird.as_deref(), &sets)?;
         // Resolve the bird now so a bad bird is a bad-input error before any session exists.
         preset::bird::load(spec.bird())?;
+        let (shard, units) = match &args.shard {
+            Some(text) => super::shard_run::plan(&spec, text)?,
+            None => (None, Vec::new()),
+        };
         let new = NewSession {
             overrides,
+            shard,
+            units,
             ..NewSession::new(spec.name().to_string(), spec.bird().to_string())
         };
         let session = match &args.session {
@@ -262,6 +278,9 @@ pub fn run(args: &RunArgs) -> CliResult {
 
     if args.detach && !args.worker {
         return detach(args, &session);
+    }
+    if let Some(shard) = session.manifest().map_err(session_error)?.shard {
+        return super::shard_run::execute(args, &session, &spec, shard);
     }
     match &spec {
         AnyStudy::Optimise(spec) => execute(args, &session, spec),
@@ -402,10 +421,24 @@ pub(super) fn run_optimisation(
     session: &Session,
     spec: &StudySpec,
 ) -> CliResult<Result<StudyResults, StudyError>> {
+    with_run_control(session, &spec.name, args.threads, |control, resolve| {
+        run_study(spec, resolve, control)
+    })
+}
+
+/// Run `work` on `threads` workers (default: all cores) with a [`RunControl`]
+/// whose progress goes to the session (with a heartbeat) and to stderr, and
+/// whose checkpoints are the session's; `work` also gets the bird resolver.
+pub(super) fn with_run_control<R: Send>(
+    session: &Session,
+    label: &str,
+    threads: Option<usize>,
+    work: impl FnOnce(&RunControl, BirdResolver) -> R + Send,
+) -> CliResult<R> {
     let resolve = |name: &str| preset::bird::load(name).map_err(|e| e.to_string());
     let writer = Arc::new(session.progress_writer(0, "search"));
     let heartbeat = writer.start_heartbeat(Duration::from_secs(5));
-    let display = ProgressDisplay::new(&spec.name);
+    let display = ProgressDisplay::new(label);
     let report = |u: ProgressUpdate| {
         let _ = writer.set_total(u.total as u64);
         let _ = writer.set_done(u.done as u64);
@@ -424,13 +457,13 @@ pub(super) fn run_optimisation(
     };
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
-        if let Some(t) = args.threads {
+        if let Some(t) = threads {
             b = b.num_threads(t);
         }
         b.build()
             .map_err(|e| CliError::Failure(format!("cannot start worker threads: {e}")))?
     };
-    let outcome = pool.install(|| run_study(spec, &resolve, &control));
+    let outcome = pool.install(|| work(&control, &resolve));
     display.finish();
     heartbeat.stop();
     let _ = writer.flush();
@@ -454,19 +487,27 @@ fn execute(args: &RunArgs, session: &Session, spec: &StudySpec) -> CliResult {
                 .map_err(session_error)?;
             output(&results, args.json)
         }
-        Err(StudyError::Cancelled) => {
-            session
-                .mark_ended(Status::Cancelled, Some("cancelled by signal".into()))
-                .map_err(session_error)?;
-            Err(CliError::Failure(format!(
-                "cancelled; finished work is kept: `wingbeat run {} --resume --session {}` continues it",
-                spec.name,
-                session.id()
-            )))
+        Err(e) => Err(study_stopped(session, &spec.name, e)),
+    }
+}
+
+/// Record why a study stopped early (cancelled or failed) and say how to go on.
+pub(super) fn study_stopped(session: &Session, study: &str, e: StudyError) -> CliError {
+    match e {
+        StudyError::Cancelled => {
+            if let Err(e) =
+                session.mark_ended(Status::Cancelled, Some("cancelled by signal".into()))
+            {
+                return session_error(e);
+            }
+            CliError::Failure(format!(
+                "cancelled; finished work is kept: `wingbeat run {study} --resume --session {}` continues it",
+                session.path().display()
+            ))
         }
-        Err(e) => {
+        e => {
             let _ = session.mark_ended(Status::Failed, Some(e.to_string()));
-            Err(CliError::Failure(e.to_string()))
+            CliError::Failure(e.to_string())
         }
     }
 }

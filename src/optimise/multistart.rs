@@ -116,8 +116,10 @@ pub struct RunOutcome {
     /// Scaled end point.
     pub x: Vec<f64>,
     /// Scaled objective at `x` (NaN if the model failed at the start).
+    #[serde(deserialize_with = "null_as_nan")]
     pub objective: f64,
     /// Scaled constraint residuals at `x`.
+    #[serde(deserialize_with = "nulls_as_nan")]
     pub constraints: Vec<f64>,
     /// Met the KKT and feasibility tolerances.
     pub converged: bool,
@@ -128,8 +130,25 @@ pub struct RunOutcome {
     /// Why it stopped.
     pub stop: String,
     /// Projected KKT residual at `x` (scaled units; ∞ if unknown).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "null_as_infinity")]
     pub kkt_residual: f64,
+}
+
+// JSON has no NaN or ∞, so serde_json writes them as `null`; a checkpoint
+// must still read back (else a resume or merge would redo the unit), so
+// `null` is read as the value the field documents for "unknown".
+
+fn null_as_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+fn null_as_infinity<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
+}
+
+fn nulls_as_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+    let values = Vec::<Option<f64>>::deserialize(d)?;
+    Ok(values.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect())
 }
 
 impl RunOutcome {

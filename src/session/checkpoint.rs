@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
-use super::atomic::{read_json, read_json_opt, sweep_temp_files, write_json_atomic};
+use super::atomic::{read_json, read_json_opt, sweep_temp_files, write_atomic, write_json_atomic};
 use super::error::{Result, SessionError};
 use super::store::Session;
 
@@ -52,6 +52,27 @@ impl Session {
     /// been checkpointed.
     pub fn read_checkpoint<T: DeserializeOwned>(&self, unit_key: &str) -> Result<Option<T>> {
         read_json_opt(&self.checkpoint_path(unit_key)?)
+    }
+
+    /// The stored bytes of the checkpoint for `unit_key`; `Ok(None)` if that
+    /// unit has not been checkpointed. With [`Session::import_checkpoint`]
+    /// this copies a unit between sessions exactly, byte for byte.
+    pub fn read_checkpoint_bytes(&self, unit_key: &str) -> Result<Option<Vec<u8>>> {
+        let path = self.checkpoint_path(unit_key)?;
+        match fs::read(&path) {
+            Ok(bytes) => Ok(Some(bytes)),
+            Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(None),
+            Err(e) => Err(SessionError::io("read", &path, e)),
+        }
+    }
+
+    /// Atomically writes `bytes` (as read by [`Session::read_checkpoint_bytes`]
+    /// from another session) as the checkpoint for `unit_key`.
+    pub fn import_checkpoint(&self, unit_key: &str, bytes: &[u8]) -> Result<()> {
+        let path = self.checkpoint_path(unit_key)?;
+        let dir = self.checkpoint_dir();
+        fs::create_dir_all(&dir).map_err(|e| SessionError::io("create directory", &dir, e))?;
+        write_atomic(&path, bytes)
     }
 
     /// Keys of every checkpointed unit, sorted.

@@ -5,7 +5,7 @@ use std::time::{Duration, SystemTime};
 
 use super::error::Result;
 use super::liveness::effective_status;
-use super::manifest::{Manifest, Status, MANIFEST_FILE};
+use super::manifest::{Manifest, ShardInfo, Status, MANIFEST_FILE};
 use super::progress::{Progress, PROGRESS_FILE};
 use super::store::session_ids;
 use super::time::parse_rfc3339;
@@ -37,6 +37,9 @@ pub struct SessionSummary {
     pub progress_error: Option<String>,
     /// The session directory.
     pub path: PathBuf,
+    /// The shard of a study this session computes, if it is one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shard: Option<ShardInfo>,
 }
 
 /// A directory under the root that is not listed, and why.
@@ -98,6 +101,7 @@ pub fn list_sessions_at(root: &Path, now: SystemTime) -> Result<SessionListing> 
             progress,
             progress_error,
             path: dir,
+            shard: manifest.shard,
         });
     }
     // Newest first by creation time; the id (which starts with the

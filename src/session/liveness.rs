@@ -197,6 +197,9 @@ mod tests {
             message: None,
             shard: None,
             partial: false,
+            units: Vec::new(),
+            missing_units: Vec::new(),
+            merged_from: Vec::new(),
         }
     }
 

@@ -104,7 +104,8 @@ impl Override {
     }
 }
 
-/// Which part of a study a session computes (reserved for sharded runs).
+/// Which part of a study a session computes: shard `index` of `count` of
+/// its search units (`wingbeat run --shard I/N`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ShardInfo {
     /// Zero-based index of this shard.
@@ -159,12 +160,22 @@ pub struct Manifest {
     /// Free-form message, e.g. the error of a failed job.
     #[serde(default)]
     pub message: Option<String>,
-    /// Shard of the study computed here (reserved).
+    /// Shard of the study computed here (`wingbeat run --shard I/N`).
     #[serde(default)]
     pub shard: Option<ShardInfo>,
-    /// True when the results on disk cover only part of the study.
+    /// True when the results on disk cover only part of the study (a merge
+    /// with `--allow-partial` that lacked units; see `missing_units`).
     #[serde(default)]
     pub partial: bool,
+    /// A shard: the search units (checkpoint keys) it computes.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub units: Vec<String>,
+    /// A partial merge: the search units that no shard provided.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub missing_units: Vec<String>,
+    /// A merged session: the shard sessions it was merged from (paths).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub merged_from: Vec<String>,
 }
 
 impl Manifest {
@@ -218,6 +229,9 @@ mod tests {
             message: None,
             shard: Some(ShardInfo { index: 0, count: 2 }),
             partial: false,
+            units: vec!["p000-c0000".into()],
+            missing_units: Vec::new(),
+            merged_from: Vec::new(),
         }
     }
 

@@ -88,5 +88,7 @@ pub use manifest::{
     Manifest, Override, ShardInfo, Status, MANIFEST_FILE, MANIFEST_SCHEMA_VERSION, PROGRAM_VERSION,
 };
 pub use progress::{Heartbeat, Progress, ProgressWriter, DEFAULT_MIN_INTERVAL, PROGRESS_FILE};
-pub use store::{NewSession, Session, CHECKPOINTS_DIR, LOCK_FILE, WORKER_LOG_FILE};
+pub use store::{
+    fresh_session_id, NewSession, Session, CHECKPOINTS_DIR, LOCK_FILE, WORKER_LOG_FILE,
+};
 pub use time::{format_rfc3339, now_rfc3339, parse_rfc3339};

@@ -38,8 +38,10 @@ pub struct NewSession {
     pub bird: String,
     /// Parameter overrides in the order given.
     pub overrides: Vec<Override>,
-    /// Shard of the study (reserved).
+    /// Shard of the study (`wingbeat run --shard I/N`).
     pub shard: Option<ShardInfo>,
+    /// A shard: the search units (checkpoint keys) it computes.
+    pub units: Vec<String>,
 }
 
 impl NewSession {
@@ -157,6 +159,9 @@ impl Session {
             message: None,
             shard: spec.shard,
             partial: false,
+            units: spec.units.clone(),
+            missing_units: Vec::new(),
+            merged_from: Vec::new(),
         };
         if let Err(e) = manifest.write(&self.manifest_path()) {
             let _ = fs::remove_dir_all(&self.dir);
@@ -403,6 +408,18 @@ pub(crate) fn session_ids(root: &Path) -> Result<Vec<String>> {
     }
     ids.sort_by(|a, b| b.cmp(a));
     Ok(ids)
+}
+
+/// A new session id for `study`, `YYYYMMDD-HHMMSS-<study>-<hex4>`, for
+/// callers that name a group of session directories themselves (the SLURM
+/// shards of one study). Not reserved: the directory may still clash.
+pub fn fresh_session_id(study: &str) -> String {
+    format!(
+        "{}-{}-{:04x}",
+        compact_stamp(SystemTime::now()),
+        slug(study),
+        random_u16()
+    )
 }
 
 /// Lowercase ASCII slug of a study name for use in ids.

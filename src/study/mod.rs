@@ -2,11 +2,13 @@
 //! what comes out (results, summary); and the fixed-kinematics scans of
 //! chapter 4 and the Appendix (scan).
 
+mod assemble;
 pub mod headline;
 pub mod replay;
 pub mod results;
 pub mod run;
 pub mod scan;
+pub mod shard;
 pub mod spec;
 pub mod summary;
 pub mod tables;

@@ -8,17 +8,14 @@
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeSet;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use super::results::{
-    Condition, EnvelopeReport, FamilyReport, PointResult, Solution, StartCounts, StudyResults,
-    RESULTS_SCHEMA_VERSION,
-};
+use super::results::{PointResult, StudyResults, RESULTS_SCHEMA_VERSION};
 use super::spec::{apply_bird_overrides, PointSpec, StudySpec};
 use super::summary::summarise;
 use crate::model::{Bird, WingModel};
-use crate::optimise::families::{cluster, envelopes, FAMILY_TOLERANCE};
-use crate::optimise::flight::{FlightProblem, Variable};
+use crate::optimise::flight::FlightProblem;
 use crate::optimise::multistart::{
     distinct_candidates, max_distance, run_starts, start_mesh, Progress, RunOutcome, SearchSettings,
 };
@@ -94,15 +91,15 @@ pub struct RunControl<'a> {
 }
 
 /// A sweep point ready to run: its spec and its models.
-struct PointPlan {
-    point: PointSpec,
-    search_model: WingModel,
-    final_model: WingModel,
+pub(super) struct PointPlan {
+    pub(super) point: PointSpec,
+    pub(super) search_model: WingModel,
+    pub(super) final_model: WingModel,
     mesh: Vec<Vec<f64>>,
 }
 
 impl PointPlan {
-    fn problem<'a>(&'a self, model: &'a WingModel) -> FlightProblem<'a> {
+    pub(super) fn problem<'a>(&'a self, model: &'a WingModel) -> FlightProblem<'a> {
         let spec = &self.point.spec;
         FlightProblem::new(
             model,
@@ -142,26 +139,123 @@ fn plan_points(
         .collect()
 }
 
+/// One search work unit: chunk `chunk` (of [`CHUNK`] mesh starts) of sweep point `point`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct SearchUnit {
+    /// Index of the sweep point.
+    pub point: usize,
+    /// Index of the chunk within the point's mesh.
+    pub chunk: usize,
+}
+
+impl SearchUnit {
+    /// The unit's checkpoint key, `pPPP-cCCCC`.
+    pub fn key(&self) -> String {
+        chunk_key(self.point, self.chunk)
+    }
+}
+
+/// Which search units a run covers.
+#[derive(Debug, Clone, Copy)]
+pub enum Scope<'a> {
+    /// Every search unit of the study.
+    Whole,
+    /// Only the units with these checkpoint keys: the others are left out,
+    /// as if their mesh starts did not exist (a shard, or a partial merge).
+    Only(&'a BTreeSet<String>),
+}
+
+impl Scope<'_> {
+    fn covers(&self, unit: &SearchUnit) -> bool {
+        match self {
+            Scope::Whole => true,
+            Scope::Only(keys) => keys.contains(&unit.key()),
+        }
+    }
+}
+
+/// Number of mesh starts for `free` variables at `k` points per variable (`k^free`).
+fn mesh_len(free: usize, k: usize) -> usize {
+    if k == 0 {
+        return 0;
+    }
+    (0..free).fold(1usize, |acc, _| acc.saturating_mul(k))
+}
+
+/// The search units of points with these `(index, mesh length)`, point by point.
+fn units_of(points: impl Iterator<Item = (usize, usize)>) -> Vec<SearchUnit> {
+    points
+        .flat_map(|(point, len)| {
+            (0..len.div_ceil(CHUNK)).map(move |chunk| SearchUnit { point, chunk })
+        })
+        .collect()
+}
+
+/// Every search unit of `spec`, in study order (point by point, chunk by
+/// chunk). Pure: needs no bird and runs nothing.
+pub fn search_units(spec: &StudySpec) -> Vec<SearchUnit> {
+    let k = spec.points_per_variable;
+    units_of(
+        spec.points()
+            .iter()
+            .map(|p| (p.index, mesh_len(p.variables.free_variables().len(), k))),
+    )
+}
+
+fn search_settings(spec: &StudySpec) -> SearchSettings {
+    SearchSettings {
+        points_per_variable: spec.points_per_variable,
+        ..SearchSettings::default()
+    }
+}
+
 /// Run `spec`; `resolve_bird` turns the study's bird names into parameters.
 pub fn run_study(
     spec: &StudySpec,
     resolve_bird: BirdResolver,
     control: &RunControl,
 ) -> Result<StudyResults, StudyError> {
-    let settings = SearchSettings {
-        points_per_variable: spec.points_per_variable,
-        ..SearchSettings::default()
-    };
+    run_study_in(spec, resolve_bird, control, Scope::Whole)
+}
+
+/// Run only the multi-start search of the units in `keys` (a shard): every
+/// finished unit is saved through `control.checkpoints`; nothing is refined.
+/// Returns the number of mesh starts these units hold.
+pub fn run_search(
+    spec: &StudySpec,
+    resolve_bird: BirdResolver,
+    control: &RunControl,
+    keys: &BTreeSet<String>,
+) -> Result<usize, StudyError> {
+    let settings = search_settings(spec);
     let plans = plan_points(spec, resolve_bird, settings.points_per_variable)?;
-    let total: usize = plans.iter().map(|p| p.mesh.len()).sum();
-    let units: Vec<(usize, usize)> = plans
-        .iter()
-        .flat_map(|p| (0..p.mesh.len().div_ceil(CHUNK)).map(move |c| (p.point.index, c)))
-        .collect();
+    let units = plan_units(&plans, Scope::Only(keys));
+    let per_point = search(&plans, &units, &settings, control)?;
+    Ok(per_point.iter().map(Vec::len).sum())
+}
+
+fn plan_units(plans: &[PointPlan], scope: Scope) -> Vec<SearchUnit> {
+    units_of(plans.iter().map(|p| (p.point.index, p.mesh.len())))
+        .into_iter()
+        .filter(|u| scope.covers(u))
+        .collect()
+}
+
+/// The multi-start search of `units` (loaded from checkpoints where
+/// present): every unit in parallel, each chunk's starts in parallel too.
+/// Returns each point's outcomes in unit order.
+fn search(
+    plans: &[PointPlan],
+    units: &[SearchUnit],
+    settings: &SearchSettings,
+    control: &RunControl,
+) -> Result<Vec<Vec<RunOutcome>>, StudyError> {
+    let len = |u: &SearchUnit| chunk_len(u.chunk, plans[u.point].mesh.len());
+    let total: usize = units.iter().map(len).sum();
     let already: usize = units
         .iter()
-        .filter(|(p, c)| control.checkpoints.load(&chunk_key(*p, *c)).is_some())
-        .map(|(p, c)| chunk_len(*c, plans[*p].mesh.len()))
+        .filter(|u| control.checkpoints.load(&u.key()).is_some())
+        .map(len)
         .sum();
     let report = |done: usize, best: Option<f64>| {
         (control.progress)(ProgressUpdate {
@@ -173,19 +267,11 @@ pub fn run_study(
     };
     let progress = Progress::new(already, &report);
     let cancelled = || control.cancel.load(Ordering::Relaxed);
-    let save = |key: &str, record: &UnitRecord| {
-        control
-            .checkpoints
-            .save(key, record)
-            .map_err(StudyError::Checkpoint)
-    };
-
-    // Search: every unit (point × chunk) in parallel; each chunk's starts in parallel too.
     let records: Vec<Result<UnitRecord, StudyError>> = units
         .par_iter()
-        .map(|&(p, c)| {
-            let key = chunk_key(p, c);
-            let plan = &plans[p];
+        .map(|unit| {
+            let key = unit.key();
+            let plan = &plans[unit.point];
             let weight = plan.final_model.bird().weight_n();
             if let Some(record) = control.checkpoints.load(&key) {
                 for o in record.outcomes.iter().filter(|o| o.converged) {
@@ -197,6 +283,7 @@ pub fn run_study(
                 return Err(StudyError::Cancelled);
             }
             let problem = plan.problem(&plan.search_model);
+            let c = unit.chunk;
             let range = c * CHUNK..((c + 1) * CHUNK).min(plan.mesh.len());
             let starts: Vec<(usize, Vec<f64>)> = range.map(|i| (i, plan.mesh[i].clone())).collect();
             let scale_back = move |objective: f64| objective * weight;
@@ -212,14 +299,40 @@ pub fn run_study(
                 return Err(StudyError::Cancelled);
             }
             let record = UnitRecord { outcomes };
-            save(&key, &record)?;
+            control
+                .checkpoints
+                .save(&key, &record)
+                .map_err(StudyError::Checkpoint)?;
             Ok(record)
         })
         .collect();
     let mut per_point: Vec<Vec<RunOutcome>> = vec![Vec::new(); plans.len()];
-    for ((p, _), record) in units.iter().zip(records) {
-        per_point[*p].extend(record?.outcomes);
+    for (unit, record) in units.iter().zip(records) {
+        per_point[unit.point].extend(record?.outcomes);
     }
+    Ok(per_point)
+}
+
+/// Run the search units of `spec` within `scope`, then refine, warm-start
+/// and assemble every point from the outcomes found.
+pub fn run_study_in(
+    spec: &StudySpec,
+    resolve_bird: BirdResolver,
+    control: &RunControl,
+    scope: Scope,
+) -> Result<StudyResults, StudyError> {
+    let settings = search_settings(spec);
+    let plans = plan_points(spec, resolve_bird, settings.points_per_variable)?;
+    let units = plan_units(&plans, scope);
+    let per_point = search(&plans, &units, &settings, control)?;
+    let total: usize = per_point.iter().map(Vec::len).sum();
+    let cancelled = || control.cancel.load(Ordering::Relaxed);
+    let save = |key: &str, record: &UnitRecord| {
+        control
+            .checkpoints
+            .save(key, record)
+            .map_err(StudyError::Checkpoint)
+    };
     (control.progress)(ProgressUpdate {
         done: total,
         total,
@@ -304,7 +417,7 @@ pub fn run_study(
         .map(|plan| {
             let i = plan.point.index;
             let all: Vec<RunOutcome> = refined[i].iter().chain(&warm[i]).cloned().collect();
-            assemble_point(plan, &per_point[i], &all, settings.dedupe_tolerance)
+            super::assemble::assemble_point(plan, &per_point[i], &all, settings.dedupe_tolerance)
         })
         .collect();
     (control.progress)(ProgressUpdate {
@@ -357,184 +470,4 @@ fn chunk_len(chunk: usize, mesh_len: usize) -> usize {
     ((chunk + 1) * CHUNK).min(mesh_len) - chunk * CHUNK
 }
 
-/// Describe a scaled end point by evaluating it at `model`'s resolution.
-fn describe(problem: &FlightProblem, outcome: &RunOutcome, stage: &str, weight_n: f64) -> Solution {
-    let mut s = Solution {
-        id: String::new(),
-        family: 0,
-        power_w: f64::NAN,
-        power_per_wing_w: f64::NAN,
-        cost: f64::NAN,
-        speed_ms: f64::NAN,
-        frequency_hz: f64::NAN,
-        elevation_deg: f64::NAN,
-        pronation_deg: f64::NAN,
-        stroke_plane_deg: f64::NAN,
-        extension: f64::NAN,
-        downstroke_ratio: f64::NAN,
-        advance_ratio: None,
-        power_loading_n_per_w: None,
-        fx_residual_n: f64::NAN,
-        fz_residual_n: f64::NAN,
-        converged: outcome.converged,
-        feasible: false,
-        stage: stage.to_string(),
-        iterations: outcome.iterations,
-        evaluations: outcome.evaluations,
-        stop: outcome.stop.clone(),
-        starts: 0,
-    };
-    if let Ok(p) = problem.point(&outcome.x, false) {
-        let v = |var: Variable| p.values[var.index()];
-        let e = &p.evaluation;
-        s.power_w = e.power_w;
-        s.power_per_wing_w = e.power_per_wing_w;
-        s.cost = p.cost;
-        s.speed_ms = v(Variable::SpeedMs);
-        s.frequency_hz = v(Variable::FrequencyHz);
-        s.elevation_deg = v(Variable::ElevationDeg);
-        s.pronation_deg = v(Variable::PronationDeg);
-        s.stroke_plane_deg = v(Variable::StrokePlaneDeg);
-        s.extension = v(Variable::Extension);
-        s.downstroke_ratio = v(Variable::DownstrokeRatio);
-        s.advance_ratio = e.advance_ratio.is_finite().then_some(e.advance_ratio);
-        s.power_loading_n_per_w = e
-            .power_loading_n_per_w
-            .is_finite()
-            .then_some(e.power_loading_n_per_w);
-        s.fx_residual_n = e.fx_residual_n();
-        s.fz_residual_n = e.fz_residual_n();
-        let tolerance = FEASIBILITY * weight_n * (1.0 + 1e-9);
-        s.feasible = s.fx_residual_n.abs() <= tolerance && s.fz_residual_n.abs() <= tolerance;
-    } else {
-        let values = problem.variables().physical(&outcome.x);
-        s.speed_ms = values[0];
-        s.frequency_hz = values[1];
-        s.elevation_deg = values[2];
-        s.pronation_deg = values[3];
-        s.stroke_plane_deg = values[4];
-        s.extension = values[5];
-        s.downstroke_ratio = values[6];
-    }
-    s
-}
-
-fn assemble_point(
-    plan: &PointPlan,
-    search: &[RunOutcome],
-    refined: &[RunOutcome],
-    dedupe_tolerance: f64,
-) -> PointResult {
-    let spec = &plan.point.spec;
-    let final_model = &plan.final_model;
-    let weight = final_model.bird().weight_n();
-    let final_problem = plan.problem(final_model);
-    let search_problem = plan.problem(&plan.search_model);
-    // Distinct refined minima, lowest cost first; count the mesh starts behind each.
-    let mut good: Vec<(Solution, Vec<f64>)> = Vec::new();
-    let mut rejected: Vec<Solution> = Vec::new();
-    let mut order: Vec<&RunOutcome> = refined.iter().collect();
-    order.sort_by(|a, b| {
-        a.objective
-            .total_cmp(&b.objective)
-            .then(a.start.cmp(&b.start))
-    });
-    for o in order {
-        let s = describe(&final_problem, o, "final", weight);
-        if !(s.converged && s.feasible) {
-            rejected.push(s);
-            continue;
-        }
-        if good
-            .iter()
-            .any(|(_, x)| max_distance(x, &o.x) <= dedupe_tolerance)
-        {
-            continue;
-        }
-        good.push((s, o.x.clone()));
-    }
-    // Attribute each converged mesh start to the nearest reported minimum.
-    for o in search.iter().filter(|o| o.converged) {
-        if let Some((s, _)) = good
-            .iter_mut()
-            .min_by(|a, b| max_distance(&a.1, &o.x).total_cmp(&max_distance(&b.1, &o.x)))
-        {
-            s.starts += 1;
-        }
-    }
-    for o in search.iter().filter(|o| !o.converged) {
-        rejected.push(describe(&search_problem, o, "search", weight));
-    }
-    let scaled: Vec<Vec<f64>> = good.iter().map(|(_, x)| x.clone()).collect();
-    let costs: Vec<f64> = good.iter().map(|(s, _)| s.cost).collect();
-    let (families, family_of) = cluster(&scaled, &costs, FAMILY_TOLERANCE);
-    let mut solutions: Vec<Solution> = good.into_iter().map(|(s, _)| s).collect();
-    for (rank, s) in solutions.iter_mut().enumerate() {
-        s.id = format!("{}.{}", plan.point.index, rank + 1);
-        s.family = family_of[rank];
-    }
-    for (k, s) in rejected.iter_mut().enumerate() {
-        s.id = format!("{}.r{}", plan.point.index, k + 1);
-    }
-    let family_reports = families
-        .iter()
-        .map(|f| FamilyReport {
-            id: f.id,
-            best: solutions[f.best].id.clone(),
-            members: f.members.iter().map(|&m| solutions[m].id.clone()).collect(),
-            power_w: solutions[f.best].power_w,
-            cost: solutions[f.best].cost,
-        })
-        .collect();
-    let values: Vec<Vec<f64>> = solutions.iter().map(variable_values).collect();
-    let envelope_reports = envelopes(&values, &costs)
-        .into_iter()
-        .map(|e| EnvelopeReport {
-            surplus_percent: e.surplus_percent,
-            cost_limit: e.cost_limit,
-            members: e.members.iter().map(|&m| solutions[m].id.clone()).collect(),
-            ranges: Variable::ALL
-                .iter()
-                .zip(&e.ranges)
-                .map(|(v, (lo, hi))| (v.key().to_string(), [*lo, *hi]))
-                .collect(),
-        })
-        .collect();
-    PointResult {
-        index: plan.point.index,
-        condition: Condition {
-            speed_ms: plan.point.speed,
-            acceleration_ms2: spec.acceleration_ms2,
-            descent_deg: spec.descent_deg,
-            group: plan.point.group,
-            axes: plan.point.axes.iter().cloned().collect(),
-            cost: spec.cost.name().to_string(),
-            part: plan.point.part.clone(),
-            weight_n: final_model.bird().weight_n(),
-            wing_loading_n_m2: final_model.bird().wing_loading_n_m2(),
-        },
-        global: solutions.first().cloned(),
-        starts: StartCounts {
-            total: search.len(),
-            converged: search.iter().filter(|o| o.converged).count(),
-            refined: refined.len(),
-        },
-        solutions,
-        rejected,
-        families: family_reports,
-        envelopes: envelope_reports,
-    }
-}
-
-/// The seven variable values of a solution, in [`Variable::ALL`] order.
-pub fn variable_values(s: &Solution) -> Vec<f64> {
-    vec![
-        s.speed_ms,
-        s.frequency_hz,
-        s.elevation_deg,
-        s.pronation_deg,
-        s.stroke_plane_deg,
-        s.extension,
-        s.downstroke_ratio,
-    ]
-}
+pub use super::assemble::variable_values;

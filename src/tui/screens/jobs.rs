@@ -394,6 +394,7 @@ mod tests {
                 }),
                 progress_error: None,
                 path: "/nonexistent".into(),
+                shard: None,
             },
             manifest: Some(manifest),
             points: None,

@@ -1,0 +1,134 @@
+//! Deterministic shards of a study's search: which search units
+//! (`pPPP-cCCCC`, see [`super::run::search_units`]) shard `I` of `N` computes.
+//!
+//! The units are listed in study order (point by point, chunk by chunk) and
+//! dealt round-robin: unit `u` belongs to shard `u mod N`. The assignment
+//! depends only on the study and its overrides, so every array task, the
+//! merge and a later `--resume` agree on it without talking to each other;
+//! round-robin also spreads each point's chunks (and the short last chunk)
+//! over the shards, which balances their work.
+
+use std::fmt;
+
+use super::run::{search_units, SearchUnit};
+use super::spec::StudySpec;
+
+/// Shard `index` of `count` (0 ≤ index < count).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Shard {
+    /// Zero-based index of this shard.
+    pub index: usize,
+    /// Number of shards.
+    pub count: usize,
+}
+
+/// Largest shard count accepted (a SLURM array rarely allows more).
+pub const MAX_SHARDS: usize = 10_000;
+
+impl Shard {
+    /// Parse `I/N` (as given to `--shard`), checking 0 ≤ I < N and
+    /// 1 ≤ N ≤ [`MAX_SHARDS`]. The error names the field, the value and the
+    /// allowed range.
+    pub fn parse(text: &str) -> Result<Shard, String> {
+        let bad = |why: String| format!("--shard {text:?}: {why}");
+        let (i, n) = text
+            .split_once('/')
+            .ok_or_else(|| bad("expected I/N, e.g. --shard 0/4 (shard 0 of 4)".into()))?;
+        let count: usize = n.trim().parse().map_err(|_| {
+            bad(format!(
+                "the shard count N = {n:?} is not a whole number (allowed: 1 ≤ N ≤ {MAX_SHARDS})"
+            ))
+        })?;
+        if !(1..=MAX_SHARDS).contains(&count) {
+            return Err(bad(format!(
+                "the shard count N = {count} is out of range (allowed: 1 ≤ N ≤ {MAX_SHARDS})"
+            )));
+        }
+        let index: usize = i.trim().parse().map_err(|_| {
+            bad(format!(
+                "the shard index I = {i:?} is not a whole number (allowed: 0 ≤ I ≤ {})",
+                count - 1
+            ))
+        })?;
+        if index >= count {
+            return Err(bad(format!(
+                "the shard index I = {index} is out of range (allowed: 0 ≤ I ≤ {})",
+                count - 1
+            )));
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// The shard that computes unit number `position` of the study's unit list.
+    pub fn owner(position: usize, count: usize) -> usize {
+        position % count
+    }
+
+    /// The search units of `spec` this shard computes, in study order.
+    pub fn units(&self, spec: &StudySpec) -> Vec<SearchUnit> {
+        search_units(spec)
+            .into_iter()
+            .enumerate()
+            .filter(|(position, _)| Shard::owner(*position, self.count) == self.index)
+            .map(|(_, unit)| unit)
+            .collect()
+    }
+}
+
+impl fmt::Display for Shard {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// Every search unit key of `spec` with the index of the shard (of `count`)
+/// that computes it, in study order.
+pub fn unit_owners(spec: &StudySpec, count: usize) -> Vec<(String, usize)> {
+    search_units(spec)
+        .iter()
+        .enumerate()
+        .map(|(position, unit)| (unit.key(), Shard::owner(position, count)))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parse_accepts_valid_and_names_the_field_and_range() {
+        assert_eq!(Shard::parse("2/4"), Ok(Shard { index: 2, count: 4 }));
+        assert_eq!(Shard::parse("0/1"), Ok(Shard { index: 0, count: 1 }));
+        let e = Shard::parse("4/4").unwrap_err();
+        assert!(e.contains("I = 4") && e.contains("0 ≤ I ≤ 3"), "{e}");
+        let e = Shard::parse("0/0").unwrap_err();
+        assert!(e.contains("N = 0") && e.contains("1 ≤ N ≤ 10000"), "{e}");
+        let e = Shard::parse("-1/3").unwrap_err();
+        assert!(e.contains("I = \"-1\""), "{e}");
+        assert!(Shard::parse("3").unwrap_err().contains("expected I/N"));
+    }
+
+    #[test]
+    fn shards_partition_the_units_round_robin() {
+        let mut spec = crate::preset::study::load("cruise-speed-sweep").unwrap();
+        spec.set("speeds", "0:12:6").unwrap();
+        spec.set("mesh.points_per_variable", "3").unwrap();
+        let all: Vec<String> = search_units(&spec).iter().map(SearchUnit::key).collect();
+        // 3 speeds × 3^5 = 243 starts = 4 chunks each.
+        assert_eq!(all.len(), 12);
+        let mut seen: Vec<String> = Vec::new();
+        for index in 0..5 {
+            let keys: Vec<String> = Shard { index, count: 5 }
+                .units(&spec)
+                .iter()
+                .map(SearchUnit::key)
+                .collect();
+            assert!(keys.len() == 2 || keys.len() == 3, "{keys:?}");
+            seen.extend(keys);
+        }
+        seen.sort();
+        assert_eq!(seen, all);
+        let owners = unit_owners(&spec, 5);
+        assert_eq!(owners[7], (all[7].clone(), 2));
+    }
+}
