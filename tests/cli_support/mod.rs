@@ -1,0 +1,64 @@
+//! Running the real `wingbeat` binary from integration tests, each test
+//! with its own `$WINGBEAT_HOME`.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// A fresh `$WINGBEAT_HOME` for the test `name`.
+pub fn home(suite: &str, name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("wingbeat-{suite}-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Run `wingbeat ARGS…` with `$WINGBEAT_HOME = home`.
+pub fn wingbeat<S: AsRef<std::ffi::OsStr>>(home: &Path, args: &[S]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wingbeat"))
+        .args(args)
+        .env("WINGBEAT_HOME", home)
+        .output()
+        .expect("run wingbeat")
+}
+
+/// The one JSON document on stdout of a successful run.
+pub fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "exit {:?}: {}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
+}
+
+/// Stderr of a run that must have failed with exit code `code`.
+pub fn failure(out: &Output, code: i32) -> String {
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(code), "stderr: {err}");
+    err
+}
+
+/// The results without what legitimately differs between sessions.
+pub fn comparable(mut v: serde_json::Value) -> serde_json::Value {
+    v["session"] = serde_json::Value::Null;
+    v
+}
+
+/// `run STUDY` with these overrides, then `extra`.
+pub fn run_args(study: &str, sets: &[&str], extra: &[&str]) -> Vec<String> {
+    let mut args = vec!["run".to_string(), study.to_string()];
+    for s in sets {
+        args.push("--set".into());
+        args.push(s.to_string());
+    }
+    args.extend(extra.iter().map(|s| s.to_string()));
+    args
+}
+
+/// The manifest of the session directory `dir`.
+pub fn manifest(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("manifest.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
