@@ -183,3 +183,69 @@ fn terminal_too_small() {
     }
     insta::assert_snapshot!("too_small_50x12", render(&app, 50, 12, &home));
 }
+
+#[test]
+fn launch_form_offers_slurm_when_sbatch_is_available() {
+    let home = Home::empty();
+    let mut app = home.app();
+    app.slurm = true; // the runtime sets it when `sbatch` is on the PATH
+    press(&mut app, KeyCode::Char('r'));
+    press(&mut app, KeyCode::Up); // wraps to the last field: SLURM shards
+    ctrl(&mut app, 'u');
+    type_str(&mut app, "4");
+    snap("launch_form_slurm", &home, &app);
+    press(&mut app, KeyCode::Enter);
+    let effects = app.take_effects();
+    assert!(
+        matches!(
+            effects.as_slice(),
+            [wingbeat::tui::Effect::SubmitSlurm { shards: 4, sets, .. }] if sets.is_empty()
+        ),
+        "{effects:?}"
+    );
+}
+
+/// Two finished shards of one SLURM array and their merged session.
+fn slurm_array_fixture(home: &Home) {
+    let base = "20260301-114000-cruise-speed-sweep-eeee";
+    let write = |id: &str, shard: serde_json::Value, units: serde_json::Value| {
+        let dir = home.session_dir(id);
+        std::fs::create_dir_all(&dir).unwrap();
+        let manifest = serde_json::json!({
+            "schema_version": 1, "id": id, "name": id, "study": "cruise-speed-sweep",
+            "bird": "pigeon", "overrides": [], "program_version": "0.1.0",
+            "status": "finished", "created": "2026-03-01T11:40:00Z",
+            "updated": "2026-03-01T11:50:00Z", "started": "2026-03-01T11:40:05Z",
+            "finished": "2026-03-01T11:50:00Z", "pid": DEAD_PID, "host": "node1",
+            "message": null, "shard": shard, "partial": false, "units": units
+        });
+        std::fs::write(
+            dir.join("manifest.json"),
+            serde_json::to_string_pretty(&manifest).unwrap(),
+        )
+        .unwrap();
+    };
+    for i in 0..2 {
+        write(
+            &format!("{base}-shard{i}of2"),
+            serde_json::json!({ "index": i, "count": 2 }),
+            serde_json::json!([format!("p000-c000{i}")]),
+        );
+    }
+    write(base, serde_json::Value::Null, serde_json::json!([]));
+}
+
+#[test]
+fn jobs_tab_labels_the_shards_of_a_slurm_array() {
+    let home = Home::empty();
+    slurm_array_fixture(&home);
+    let app = at_tab(&home, Tab::Jobs);
+    snap("jobs_slurm_shards", &home, &app);
+    let text = render(&app, 120, 40, &home);
+    assert!(
+        text.contains("shard 0/2") && text.contains("shard 1/2"),
+        "{text}"
+    );
+    let sessions = render(&at_tab(&home, Tab::Sessions), 120, 40, &home);
+    assert!(sessions.contains("cruise-speed-sweep-eeee"), "{sessions}");
+}

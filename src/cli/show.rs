@@ -120,6 +120,28 @@ pub fn show(which: &str, json_output: bool) -> CliResult {
             session.id()
         );
     }
+    if let Some(s) = manifest.shard {
+        println!(
+            "shard    {}/{}: {} search units ({}); combine the shards with `wingbeat merge OUT SHARD...`",
+            s.index,
+            s.count,
+            manifest.units.len(),
+            manifest.units.join(" ")
+        );
+    }
+    if !manifest.merged_from.is_empty() {
+        println!(
+            "merged   from {} shard sessions",
+            manifest.merged_from.len()
+        );
+    }
+    if manifest.partial {
+        println!(
+            "PARTIAL  {} search units missing, not computed: {}",
+            manifest.missing_units.len(),
+            manifest.missing_units.join(" ")
+        );
+    }
     if let Some(r) = &results {
         println!();
         print!("{}", results_table(r));

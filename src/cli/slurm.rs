@@ -238,6 +238,7 @@ pub fn run(args: &SlurmArgs) -> CliResult {
     let shards: Vec<PathBuf> = (0..plan.shards).map(|i| plan.shard_session(i)).collect();
     if args.json {
         return print_json(&serde_json::json!({
+            "session": plan.base,
             "array_script": plan.array_script_path(),
             "merge_script": plan.merge_script_path(),
             "log_dir": plan.log_dir(),

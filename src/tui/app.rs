@@ -95,6 +95,16 @@ pub enum Effect {
         /// `KEY=VALUE` overrides.
         sets: Vec<String>,
     },
+    /// `wingbeat slurm STUDY --set … --shards N --submit --json`: the study
+    /// as a SLURM job array of `shards` shards plus its merge job.
+    SubmitSlurm {
+        /// Study preset.
+        study: String,
+        /// `KEY=VALUE` overrides.
+        sets: Vec<String>,
+        /// Number of shards (array tasks).
+        shards: usize,
+    },
     /// `wingbeat run STUDY --resume --session ID --detach --json`.
     Resume {
         /// Study preset (from the manifest).
@@ -184,6 +194,8 @@ pub struct App {
     pub(super) in_flight: usize,
     pub(super) stash: Option<Overlay>,
     last_status: HashMap<String, Status>,
+    /// The launch form offers "submit to SLURM" (set when `sbatch` is on the PATH).
+    pub slurm: bool,
 }
 
 impl App {
@@ -205,6 +217,7 @@ impl App {
             in_flight: 0,
             stash: None,
             last_status: HashMap::new(),
+            slurm: false,
         };
         app.refresh();
         if app.jobs.items.iter().any(|j| j.row.is_active()) {

@@ -66,7 +66,12 @@ impl App {
             return;
         };
         match LaunchForm::new(&p.name) {
-            Ok(f) => self.overlay = Some(Overlay::Launch(f)),
+            Ok(mut f) => {
+                if self.slurm {
+                    f.offer_slurm();
+                }
+                self.overlay = Some(Overlay::Launch(f));
+            }
             Err(e) => self.say(e, MessageKind::Error),
         }
     }

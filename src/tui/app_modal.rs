@@ -82,9 +82,16 @@ impl App {
                         } else if f.is_valid() {
                             f.launching = true;
                             f.launch_error = None;
-                            self.effects.push(Effect::Launch {
-                                study: f.study.clone(),
-                                sets: f.sets(),
+                            self.effects.push(match f.slurm_shards() {
+                                Some(shards) => Effect::SubmitSlurm {
+                                    study: f.study.clone(),
+                                    sets: f.sets(),
+                                    shards,
+                                },
+                                None => Effect::Launch {
+                                    study: f.study.clone(),
+                                    sets: f.sets(),
+                                },
                             });
                             self.in_flight += 1;
                         } else {

@@ -24,6 +24,7 @@ pub fn run(root: PathBuf) -> io::Result<i32> {
     let (tx, rx) = mpsc::channel();
     signals::install(tx.clone())?;
     let mut app = App::new(root.clone(), Clock::System, Theme::from_env());
+    app.slurm = on_path("sbatch");
     terminal::install_panic_hook();
     let mut term = terminal::setup()?;
     event::spawn_input(tx.clone());
@@ -95,6 +96,19 @@ pub fn execute(effect: Effect, exe: &Path, root: &Path, tx: &Sender<Event>) {
             cmd.args(["--detach", "--json"]);
             spawn_cli(cmd, false, tx.clone());
         }
+        Effect::SubmitSlurm {
+            study,
+            sets,
+            shards,
+        } => {
+            let mut cmd = Command::new(exe);
+            cmd.arg("slurm").arg(&study);
+            for s in &sets {
+                cmd.arg("--set").arg(s);
+            }
+            cmd.args(["--shards", &shards.to_string(), "--submit", "--json"]);
+            spawn_cli(cmd, false, tx.clone());
+        }
         Effect::Resume { study, session } => {
             let mut cmd = Command::new(exe);
             cmd.args([
@@ -116,6 +130,17 @@ pub fn execute(effect: Effect, exe: &Path, root: &Path, tx: &Sender<Event>) {
             let _ = tx.send(Event::Job(answer));
         }
     }
+}
+
+/// True when an executable file `name` is in a directory of `$PATH`.
+pub fn on_path(name: &str) -> bool {
+    use std::os::unix::fs::PermissionsExt;
+    std::env::var_os("PATH").is_some_and(|path| {
+        std::env::split_paths(&path).any(|dir| {
+            std::fs::metadata(dir.join(name))
+                .is_ok_and(|m| m.is_file() && m.permissions().mode() & 0o111 != 0)
+        })
+    })
 }
 
 /// SIGTERM to the worker of `session`, if `pid` is still that worker.

@@ -105,6 +105,15 @@ pub fn status_label(j: &SessionRow) -> String {
     }
 }
 
+/// The job's name; a shard of a SLURM array is labelled `shard I/N` (the
+/// shards of one array sort together by their common session name).
+pub fn job_name(row: &SessionRow) -> String {
+    match row.summary.shard {
+        Some(s) => format!("shard {}/{} · {}", s.index, s.count, row.display_name()),
+        None => row.display_name(),
+    }
+}
+
 fn columns() -> Vec<Column<JobRow>> {
     vec![
         Column {
@@ -116,7 +125,7 @@ fn columns() -> Vec<Column<JobRow>> {
         Column {
             title: "name",
             width: Constraint::Fill(1),
-            cell: |j| j.row.display_name(),
+            cell: |j| job_name(&j.row),
             sort: |j| SortKey::Text(j.row.display_name()),
         },
         Column {

@@ -14,6 +14,8 @@ pub enum FieldKind {
     Key(&'static str),
     /// A variable: `LO:HI` frees it (`bounds.VAR`), a number fixes it (`fixed.VAR`).
     Variable(Variable),
+    /// Submit to SLURM as this many shards (`wingbeat slurm --shards N`); 0 runs here.
+    SlurmShards,
 }
 
 /// One row of the form.
@@ -44,6 +46,7 @@ impl Field {
             FieldKind::Key(k) => format!("{k}={v}"),
             FieldKind::Variable(var) if v.contains(':') => format!("bounds.{}={v}", var.key()),
             FieldKind::Variable(var) => format!("fixed.{}={v}", var.key()),
+            FieldKind::SlurmShards => return None,
         })
     }
 }
@@ -198,6 +201,33 @@ impl LaunchForm {
         Ok(form)
     }
 
+    /// Offer "submit to SLURM": a field for the number of shards, 0 (run
+    /// here, the default) or N (a job array of N shards and a merge job).
+    pub fn offer_slurm(&mut self) {
+        if self.fields.iter().any(|f| f.kind == FieldKind::SlurmShards) {
+            return;
+        }
+        self.fields.push(Field {
+            kind: FieldKind::SlurmShards,
+            label: "SLURM shards".into(),
+            default: "0".into(),
+            value: "0".into(),
+            error: None,
+            help: "0 runs here; N submits a SLURM job array of N shards and a merge job                    (`wingbeat slurm --shards N --submit`)"
+                .into(),
+        });
+        self.validate();
+    }
+
+    /// The number of SLURM shards to submit, if the form submits to SLURM.
+    pub fn slurm_shards(&self) -> Option<usize> {
+        let f = self
+            .fields
+            .iter()
+            .find(|f| f.kind == FieldKind::SlurmShards)?;
+        f.value.trim().parse().ok().filter(|n| *n > 0)
+    }
+
     /// The overrides the form adds to the preset, in field order.
     pub fn sets(&self) -> Vec<String> {
         self.fields.iter().filter_map(Field::set).collect()
@@ -214,6 +244,8 @@ impl LaunchForm {
         for f in &mut self.fields {
             f.error = if f.value.trim().is_empty() {
                 Some("empty: type a value (the preset's is shown in the help)".into())
+            } else if f.kind == FieldKind::SlurmShards {
+                check_shards(&f.value, usize::MAX)
             } else {
                 f.set().and_then(|set| check_one(&study, f, &set))
             };
@@ -229,6 +261,17 @@ impl LaunchForm {
                 let free = spec.point_variables(speeds[0]).free_variables().len() as u32;
                 let starts = spec.points_per_variable.saturating_pow(free);
                 self.plan = Some((starts, speeds.len()));
+                let units = crate::study::run::search_units(&spec).len();
+                let shards = self
+                    .fields
+                    .iter_mut()
+                    .find(|f| f.kind == FieldKind::SlurmShards);
+                if let Some(f) = shards {
+                    f.error = check_shards(&f.value, units);
+                    if f.error.is_some() {
+                        self.plan = None;
+                    }
+                }
             }
             Err(e) => self.form_error = Some(e.to_string()),
         }
@@ -264,6 +307,18 @@ impl LaunchForm {
     pub fn step(&mut self, delta: isize) {
         let n = self.fields.len() as isize;
         self.selected = (self.selected as isize + delta).rem_euclid(n) as usize;
+    }
+}
+
+/// The error of a shard count: 0, or 1 to `units` (the study's search units).
+fn check_shards(value: &str, units: usize) -> Option<String> {
+    let most = units.min(crate::study::shard::MAX_SHARDS);
+    match value.trim().parse::<usize>() {
+        Ok(n) if n <= most => None,
+        _ => Some(format!(
+            "SLURM shards {:?}: 0 runs here, else 1 ≤ shards ≤ {most} (the study's search units)",
+            value.trim()
+        )),
     }
 }
 
@@ -333,6 +388,29 @@ mod tests {
         }
         assert_eq!(f.sets(), ["bounds.elevation_deg=10:80"]);
         assert!(f.is_valid());
+    }
+
+    #[test]
+    fn slurm_shards_are_offered_on_request_and_checked() {
+        let mut f = LaunchForm::new("min-power-cruise").unwrap();
+        assert_eq!(f.slurm_shards(), None);
+        f.offer_slurm();
+        let i = f.fields.len() - 1;
+        assert_eq!(f.fields[i].kind, FieldKind::SlurmShards);
+        assert_eq!(f.slurm_shards(), None, "0 runs here");
+        f.selected = i;
+        f.clear();
+        f.type_char('4');
+        assert!(f.is_valid());
+        assert_eq!(f.slurm_shards(), Some(4));
+        assert!(f.sets().is_empty(), "the shard count is not a --set");
+        // 4^6 = 4096 starts = 64 units: 65 shards are too many.
+        f.clear();
+        for c in "65".chars() {
+            f.type_char(c);
+        }
+        let e = f.fields[i].error.clone().unwrap();
+        assert!(e.contains("1 ≤ shards ≤ 64"), "{e}");
     }
 
     #[test]
