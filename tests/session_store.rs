@@ -17,6 +17,7 @@ fn spec(study: &str) -> NewSession {
         bird: "pigeon".into(),
         overrides: vec![Override::new("wing.span", "0.7"), Override::new("a.b", "1")],
         shard: None,
+        units: Vec::new(),
     }
 }
 

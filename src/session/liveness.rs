@@ -110,7 +110,9 @@ pub fn effective_status(
 /// Terminal statuses and a `Pending` session without a pid (never
 /// started) are returned as recorded. A `Running` session, or a `Pending`
 /// one with a pid, is `Interrupted` when:
-/// - it has no pid, or the process is gone ([`job_process_alive`]), or
+/// - it has no pid, or the process is gone ([`job_process_alive`]; not
+///   checked for a worker on another host — a SLURM task on a compute node
+///   — whose pid means nothing here), or
 /// - its heartbeat is older than `stale_after`. The heartbeat is the one in
 ///   `progress` if that was written by the same pid, otherwise the later
 ///   of the manifest's `updated` and `started` times.
@@ -126,7 +128,7 @@ pub fn effective_status_with(
         (Status::Running | Status::Pending, Some(_)) => {}
         _ => return recorded,
     }
-    if !job_process_alive(manifest) {
+    if !on_another_host(manifest) && !job_process_alive(manifest) {
         return Status::Interrupted;
     }
     let heartbeat = match progress {
@@ -140,6 +142,14 @@ pub fn effective_status_with(
     match heartbeat {
         Some(t) if now.duration_since(t).unwrap_or(Duration::ZERO) <= stale_after => recorded,
         _ => Status::Interrupted,
+    }
+}
+
+/// True when the manifest names a worker host that is not this machine.
+fn on_another_host(manifest: &Manifest) -> bool {
+    match (&manifest.host, hostname()) {
+        (Some(worker), Some(here)) => *worker != here,
+        _ => false,
     }
 }
 
