@@ -240,6 +240,29 @@ mod tests {
     }
 
     #[test]
+    fn a_worker_on_another_host_is_judged_by_its_heartbeat() {
+        let now = SystemTime::now();
+        let remote = dead_pid(); // means nothing here: the worker runs elsewhere
+        let mut m = manifest(Status::Running, Some(remote), now);
+        m.host = Some("compute-node-that-is-not-this-one".into());
+        assert_eq!(
+            effective_status(&m, &progress(remote, now), now),
+            Status::Running
+        );
+        let old = now - Duration::from_secs(120);
+        assert_eq!(
+            effective_status(&m, &progress(remote, old), now),
+            Status::Interrupted
+        );
+        m.host = hostname();
+        assert_eq!(
+            effective_status(&m, &progress(remote, now), now),
+            Status::Interrupted,
+            "on this host the dead pid counts"
+        );
+    }
+
+    #[test]
     fn dead_pid_is_interrupted_and_own_pid_is_running() {
         let now = SystemTime::now();
         let dead = dead_pid();
