@@ -181,6 +181,17 @@ fn merge_reports_missing_units_and_allow_partial_marks_the_session() {
     // Nothing was computed for the missing unit: its point has no starts.
     assert_eq!(v["points"][1]["starts"]["total"], 0);
     assert_eq!(v["points"][0]["starts"]["total"], 32);
+    // A partial merge is not resumed into a complete one behind the user's back.
+    let partial = h.join("partial");
+    let args = [
+        "run",
+        "cruise-speed-sweep",
+        "--resume",
+        "--session",
+        partial.to_str().unwrap(),
+    ];
+    let err = failure(&wingbeat(&h, &args), 2);
+    assert!(err.contains("partial merge"), "{err}");
 }
 
 #[test]

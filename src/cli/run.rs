@@ -218,6 +218,14 @@ pub fn run(args: &RunArgs) -> CliResult {
                 "--resume takes the study, overrides and shard from the session; drop --set/--bird/--shard".into(),
             ));
         }
+        if manifest.partial {
+            return Err(CliError::BadInput(format!(
+                "session {} is a partial merge ({} search units missing); resuming would not \
+                 add them — merge again with every shard's session",
+                session.id(),
+                manifest.missing_units.len()
+            )));
+        }
         if manifest.status == Status::Finished {
             eprintln!("session {} is already finished", session.id());
             if manifest.shard.is_some() {
