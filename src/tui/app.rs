@@ -96,6 +96,16 @@ pub enum Effect {
         /// `KEY=VALUE` overrides.
         sets: Vec<String>,
     },
+    /// `wingbeat slurm STUDY --set … --shards N --submit --json`: the study
+    /// as a SLURM job array of `shards` shards plus its merge job.
+    SubmitSlurm {
+        /// Study preset.
+        study: String,
+        /// `KEY=VALUE` overrides.
+        sets: Vec<String>,
+        /// Number of shards (array tasks).
+        shards: usize,
+    },
     /// `wingbeat run STUDY --resume --session ID --detach --json`.
     Resume {
         /// Study preset (from the manifest).
@@ -186,6 +196,8 @@ pub struct App {
     pub(super) stash: Option<Overlay>,
     last_status: HashMap<String, Status>,
     animation_ticks: u32,
+    /// The launch form offers "submit to SLURM" (set when `sbatch` is on the PATH).
+    pub slurm: bool,
 }
 
 /// Animation ticks per disk poll while the wingbeat plays and jobs run
@@ -212,6 +224,7 @@ impl App {
             stash: None,
             last_status: HashMap::new(),
             animation_ticks: 0,
+            slurm: false,
         };
         app.refresh();
         if app.jobs.items.iter().any(|j| j.row.is_active()) {
