@@ -1,33 +1,15 @@
 //! `wingbeat run`, `sessions`, `show` and `export` as a user or a script uses
 //! them, each test with its own `$WINGBEAT_HOME`.
 
+mod cli_support;
+
+use cli_support::{comparable, json, wingbeat};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use std::time::{Duration, Instant};
 
 fn home(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("wingbeat-cli-run-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn wingbeat(home: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wingbeat"))
-        .args(args)
-        .env("WINGBEAT_HOME", home)
-        .output()
-        .expect("run wingbeat")
-}
-
-fn json(out: &Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "exit {:?}: {}",
-        out.status.code(),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
+    cli_support::home("cli-run", name)
 }
 
 /// A small sweep: 3 speeds, 2 mesh points per variable, coarse final resolution.
@@ -55,12 +37,6 @@ fn args_with(extra: &[&str]) -> Vec<String> {
 fn run_strings(home: &Path, args: &[String]) -> Output {
     let refs: Vec<&str> = args.iter().map(String::as_str).collect();
     wingbeat(home, &refs)
-}
-
-/// The results without the parts that legitimately differ between runs.
-fn comparable(mut v: serde_json::Value) -> serde_json::Value {
-    v["session"] = serde_json::Value::Null;
-    v
 }
 
 #[test]
