@@ -4,6 +4,8 @@
 
 mod tui_support;
 
+mod readers;
+
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -190,14 +192,6 @@ fn eval_writes_tip_and_wrist_paths() {
     assert!((r[17][13].parse::<f64>().unwrap() - 0.32).abs() < 1e-12);
 }
 
-fn python_has(module: &str) -> bool {
-    Command::new("python3")
-        .args(["-c", &format!("import {module}")])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false)
-}
-
 fn python(script: &str, files: &[&Path]) -> Vec<String> {
     let out = Command::new("python3")
         .arg("-c")
@@ -220,8 +214,7 @@ fn python(script: &str, files: &[&Path]) -> Vec<String> {
 /// python3 has `vtk`; otherwise a note.
 #[test]
 fn vtk_exports_read_back_with_vtks_reader() {
-    if !python_has("vtk") {
-        eprintln!("note: python3 without vtk; skipping the VTK reader check (pip install vtk)");
+    if !readers::python_reader("vtk") {
         return;
     }
     let h = home();
@@ -278,8 +271,7 @@ for f in sys.argv[1:]:
 /// legacy VTK only in that form), when python3 has it.
 #[test]
 fn polylines_read_back_with_meshio() {
-    if !python_has("meshio") {
-        eprintln!("note: python3 without meshio; skipping (pip install meshio)");
+    if !readers::python_reader("meshio") {
         return;
     }
     let bird = Bird::pigeon();

@@ -1,6 +1,8 @@
 //! Physics and contract tests of the free wake (thesis §4.4, §5.6; DESIGN §4).
 //! Run with `cargo test --release`; small settings except one default run.
 
+mod readers;
+
 use std::process::Command;
 use wingbeat::cli::bench::table4_kinematics;
 use wingbeat::model::geometry::{PathFrame, WingGeometry};
@@ -540,16 +542,10 @@ fn exports_are_consistent() {
 }
 
 /// Reads the VTK files with meshio (an independent reader) when python3 has
-/// it (`pip install meshio`); otherwise prints a note and passes.
+/// it (`pip install meshio`; required under `.ci/run`).
 #[test]
 fn vtk_files_parse_with_meshio() {
-    let has_meshio = Command::new("python3")
-        .args(["-c", "import meshio"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !has_meshio {
-        eprintln!("note: python3 with meshio not found; skipping the VTK reader check (pip install meshio)");
+    if !readers::python_reader("meshio") {
         return;
     }
     let s = small();
@@ -628,17 +624,11 @@ print(len(f.points), sorted(f.point_data.keys()))
 }
 
 /// Reads the POLYDATA wake and the STRUCTURED_POINTS field with VTK's own
-/// legacy readers when python3 has them (`pip install vtk`); otherwise prints
-/// a note and passes.
+/// legacy readers when python3 has them (`pip install vtk`; required under
+/// `.ci/run`).
 #[test]
 fn vtk_files_parse_with_vtks_own_readers() {
-    let has_vtk = Command::new("python3")
-        .args(["-c", "import vtk"])
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !has_vtk {
-        eprintln!("note: python3 with vtk not found; skipping the POLYDATA reader check (pip install vtk)");
+    if !readers::python_reader("vtk") {
         return;
     }
     let w = run(&table4_kinematics(), &cruise(), &small());
