@@ -17,7 +17,7 @@ use ratatui::widgets::{Block, Borders, Paragraph, Wrap};
 use ratatui::Frame;
 
 use super::{Loaded, Picture, WingLayout, WingbeatState, FRAMES, POSTURES};
-use crate::model::geometry::{Point, Stroke};
+use crate::model::geometry::{mirror, Point, Stroke};
 use crate::tui::canvas::{equal_bounds, Projection};
 use crate::tui::fmt::truncate;
 use crate::tui::screens::results::ResultsScreen;
@@ -246,10 +246,6 @@ fn stroke_line(ctx: &mut Context, pts: &[(f64, f64)], solid: bool, dot: f64, col
             color,
         });
     }
-}
-
-fn mirror(p: Point) -> Point {
-    [p[0], -p[1], p[2]]
 }
 
 #[allow(clippy::too_many_arguments)]
