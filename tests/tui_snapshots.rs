@@ -305,4 +305,20 @@ fn jobs_tab_labels_the_shards_of_a_slurm_array() {
     );
     let sessions = render(&at_tab(&home, Tab::Sessions), 120, 40, &home);
     assert!(sessions.contains("cruise-speed-sweep-eeee"), "{sessions}");
+    // Enter on a shard opens the array's merged session, not the shard.
+    let mut app = at_tab(&home, Tab::Jobs);
+    while app.jobs.selected().unwrap().row.summary.shard.is_none() {
+        press(&mut app, KeyCode::Down);
+    }
+    press(&mut app, KeyCode::Enter);
+    assert_eq!(app.results.len(), 1);
+    assert_eq!(app.results[0].id, "20260301-114000-cruise-speed-sweep-eeee");
+    // Without a merged session it says where the results will be.
+    std::fs::remove_dir_all(home.session_dir("20260301-114000-cruise-speed-sweep-eeee")).unwrap();
+    let mut app = at_tab(&home, Tab::Jobs);
+    assert!(app.jobs.selected().unwrap().row.summary.shard.is_some());
+    press(&mut app, KeyCode::Enter);
+    assert!(app.results.is_empty(), "a shard has no results of its own");
+    let text = render(&app, 120, 40, &home);
+    assert!(text.contains("holds search units only"), "{text}");
 }

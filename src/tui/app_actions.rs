@@ -9,6 +9,7 @@ use super::screens::export::ExportDialog;
 use super::screens::launch::LaunchForm;
 use super::screens::results::ResultsScreen;
 use super::store::SessionRow;
+use crate::cli::slurm_script::ArrayPlan;
 use crate::session::Status;
 
 impl App {
@@ -32,6 +33,24 @@ impl App {
             return;
         };
         let (dir, id) = (row.summary.path.clone(), row.id().to_string());
+        if let Some(shard) = row.summary.shard {
+            // A shard holds search units only; its results are the merge's.
+            let merged = ArrayPlan::merged_session_of(&dir, shard.index, shard.count)
+                .filter(|d| d.join("manifest.json").is_file());
+            let label = format!("shard {}/{}", shard.index, shard.count);
+            match merged {
+                Some(m) => {
+                    let id = m.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
+                    self.open_results(m.clone(), &id);
+                    self.say(format!("{label}: showing the merged session {id}"), MessageKind::Info);
+                }
+                None => self.say(
+                    format!("{label} holds search units only; the results appear in the merged session once the array's merge job has run"),
+                    MessageKind::Info,
+                ),
+            }
+            return;
+        }
         self.open_results(dir, &id);
     }
 
