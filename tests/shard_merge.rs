@@ -299,6 +299,8 @@ fn slurm_writes_array_and_merge_scripts_with_absolute_paths() {
             "speeds=4:12:4",
             "--set",
             "mesh.points_per_variable=2",
+            "--set",
+            "bird=presets/birds/pigeon.toml",
             "--shards",
             "3",
             "--time",
@@ -314,7 +316,11 @@ fn slurm_writes_array_and_merge_scripts_with_absolute_paths() {
     ));
     let array = std::fs::read_to_string(v["array_script"].as_str().unwrap()).unwrap();
     let exe = std::fs::canonicalize(env!("CARGO_BIN_EXE_wingbeat")).unwrap();
+    // A relative bird file is made absolute for the compute nodes.
+    let bird = std::fs::canonicalize("presets/birds/pigeon.toml").unwrap();
+    let bird_set = format!("--set 'bird={}'", bird.display());
     for needle in [
+        bird_set.as_str(),
         "#SBATCH --array=0-2",
         "#SBATCH --time=01:30:00",
         "#SBATCH --partition=debug",

@@ -141,7 +141,15 @@ fn plan(args: &SlurmArgs) -> CliResult<ArrayPlan> {
     }
     let study = absolute_if_file(&args.study);
     let bird = args.bird.as_deref().map(absolute_if_file);
-    let (any, _) = build_any(&study, bird.as_deref(), &args.set)?;
+    let given: Vec<String> = args
+        .set
+        .iter()
+        .map(|s| match s.split_once('=') {
+            Some((k, v)) if k.trim() == "bird" => format!("bird={}", absolute_if_file(v.trim())),
+            _ => s.clone(),
+        })
+        .collect();
+    let (any, _) = build_any(&study, bird.as_deref(), &given)?;
     let AnyStudy::Optimise(spec) = any else {
         return Err(CliError::BadInput(format!(
             "`{}` is not an optimisation study; only optimisation studies (multi-start \
@@ -160,7 +168,7 @@ fn plan(args: &SlurmArgs) -> CliResult<ArrayPlan> {
         )));
     }
     let mut sets: Vec<String> = bird.iter().map(|b| format!("bird={b}")).collect();
-    sets.extend(args.set.iter().cloned());
+    sets.extend(given);
     let exe = std::env::current_exe()
         .and_then(std::fs::canonicalize)
         .map_err(|e| CliError::Failure(format!("cannot find the wingbeat executable: {e}")))?;
