@@ -290,3 +290,47 @@ fn sigterm_and_sighup_restore_the_terminal() {
         assert!(!t.alternate_screen(), "signal {sig}: alternate screen left");
     }
 }
+
+/// A wake study run from the CLI, then browsed in a real terminal: the
+/// session opens on its wake (markers and ω_x heat map), `v` turns the view,
+/// `8` shows its tables, `q` leaves the terminal as it was.
+#[test]
+fn a_wake_session_is_browsed_in_a_real_terminal() {
+    if !tmux_available() {
+        return;
+    }
+    let home = tempfile::tempdir().unwrap();
+    let run = Command::new(BIN)
+        .args(["run", "wake-glide", "--set", "wake.beats=1", "--json"])
+        .env("WINGBEAT_HOME", home.path())
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let t = Tmux::start("wake", home.path());
+    t.text(&format!("{BIN}; echo \"exit=$?\""));
+    t.keys(&["Enter"]);
+    t.wait_for("the Sessions tab", Duration::from_secs(20), |s| {
+        s.contains("wingbeat │") && s.contains("wake-glide")
+    });
+    t.keys(&["Enter"]);
+    t.wait_for("the wake view", Duration::from_secs(20), |s| {
+        s.contains("markers · side view") && s.contains("ω_x")
+    });
+    t.keys(&["v"]);
+    t.wait_for("the top view", Duration::from_secs(10), |s| {
+        s.contains("markers · top view")
+    });
+    t.keys(&["8"]);
+    t.wait_for("the tables view", Duration::from_secs(10), |s| {
+        s.contains("Tables") && s.contains("wake-rms")
+    });
+    t.keys(&["q"]);
+    t.wait_for("the shell again", Duration::from_secs(20), |s| {
+        s.contains("exit=0")
+    });
+    assert!(!t.alternate_screen(), "the alternate screen was left");
+}
