@@ -34,6 +34,7 @@ mod app_modal;
 pub mod canvas;
 pub mod event;
 pub mod fmt;
+pub mod gauge;
 pub mod keys;
 pub mod runtime;
 pub mod screens;

@@ -6,11 +6,12 @@ use std::time::{Duration, SystemTime};
 
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Borders, Gauge, Paragraph};
+use ratatui::widgets::{Block, Borders, Paragraph};
 use ratatui::Frame;
 
 use crate::session::Status;
 use crate::tui::fmt;
+use crate::tui::gauge::progress_gauge;
 use crate::tui::store::SessionRow;
 use crate::tui::table::{render_table, Column, ListState, SortKey};
 use crate::tui::theme::Theme;
@@ -283,25 +284,8 @@ fn render_detail(job: Option<&JobRow>, frame: &mut Frame, area: Rect, theme: &Th
         ])),
         l1,
     );
-    let (ratio, label) = match &s.progress {
-        Some(p) => (
-            p.fraction().unwrap_or(0.0),
-            format!(
-                "{} · {}/{} starts · {:.0}%",
-                p.stage,
-                p.units_done,
-                p.units_total,
-                p.fraction().unwrap_or(0.0) * 100.0
-            ),
-        ),
-        None => (0.0, "no progress yet".to_string()),
-    };
     frame.render_widget(
-        Gauge::default()
-            .ratio(ratio)
-            .label(label)
-            .gauge_style(theme.accent())
-            .use_unicode(true),
+        progress_gauge(s.progress.as_ref(), "no progress yet", theme),
         gauge,
     );
     let m = j.row.manifest.as_ref();

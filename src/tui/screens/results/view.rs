@@ -3,7 +3,7 @@
 
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Borders, Gauge, Paragraph, Wrap};
+use ratatui::widgets::{Block, Borders, Paragraph, Wrap};
 use ratatui::Frame;
 
 use super::{
@@ -12,6 +12,7 @@ use super::{
 };
 use crate::session::Status;
 use crate::tui::fmt::truncate;
+use crate::tui::gauge::progress_gauge;
 use crate::tui::store::SessionData;
 use crate::tui::theme::Theme;
 
@@ -100,25 +101,12 @@ fn progress_panel(d: &SessionData, frame: &mut Frame, area: Rect, theme: &Theme)
     let inner = block.inner(area);
     frame.render_widget(block, area);
     let [gauge, text] = Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(inner);
-    let (ratio, label) = match &d.progress {
-        Some(p) => (
-            p.fraction().unwrap_or(0.0),
-            format!(
-                "{} · {}/{} starts · {:.0}%",
-                p.stage,
-                p.units_done,
-                p.units_total,
-                p.fraction().unwrap_or(0.0) * 100.0
-            ),
-        ),
-        None => (0.0, "waiting for the worker's first progress record".into()),
-    };
     frame.render_widget(
-        Gauge::default()
-            .ratio(ratio)
-            .label(label)
-            .gauge_style(theme.accent())
-            .use_unicode(true),
+        progress_gauge(
+            d.progress.as_ref(),
+            "waiting for the worker's first progress record",
+            theme,
+        ),
         gauge,
     );
     let best = d

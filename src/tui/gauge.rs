@@ -1,0 +1,33 @@
+//! The progress gauge of a job, as the Jobs tab and a running session's
+//! results view both draw it.
+
+use ratatui::widgets::Gauge;
+
+use crate::session::Progress;
+use crate::tui::theme::Theme;
+
+/// A gauge of `progress` (`stage · done/total starts · percent`), or an
+/// empty gauge labelled `none` before the first progress record.
+pub fn progress_gauge(progress: Option<&Progress>, none: &str, theme: &Theme) -> Gauge<'static> {
+    let (ratio, label) = match progress {
+        Some(p) => {
+            let fraction = p.fraction().unwrap_or(0.0);
+            (
+                fraction,
+                format!(
+                    "{} · {}/{} starts · {:.0}%",
+                    p.stage,
+                    p.units_done,
+                    p.units_total,
+                    fraction * 100.0
+                ),
+            )
+        }
+        None => (0.0, none.to_string()),
+    };
+    Gauge::default()
+        .ratio(ratio)
+        .label(label)
+        .gauge_style(theme.accent())
+        .use_unicode(true)
+}
