@@ -212,17 +212,9 @@ impl std::fmt::Display for SetError {
     }
 }
 
+/// A finite number (the scans' parser, with the same message).
 fn number(key: &str, value: &str) -> Result<f64, SetError> {
-    value
-        .trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|x| x.is_finite())
-        .ok_or_else(|| {
-            SetError(format!(
-                "--set {key}={value}: `{value}` is not a finite number"
-            ))
-        })
+    super::scan::number(key, value).map_err(SetError)
 }
 
 fn integer(key: &str, value: &str, lo: usize, hi: usize) -> Result<usize, SetError> {
@@ -238,14 +230,9 @@ fn integer(key: &str, value: &str, lo: usize, hi: usize) -> Result<usize, SetErr
         })
 }
 
+/// `lo ≤ x ≤ hi` (the scans' check, with the same message).
 fn in_range(key: &str, x: f64, lo: f64, hi: f64) -> Result<f64, SetError> {
-    if (lo..=hi).contains(&x) {
-        Ok(x)
-    } else {
-        Err(SetError(format!(
-            "--set {key}={x} is out of range (allowed: {lo} ≤ {key} ≤ {hi})"
-        )))
-    }
+    super::scan::in_range(key, x, lo, hi).map_err(SetError)
 }
 
 /// Parse `START:STOP:STEP` (inclusive of STOP within rounding) or `V1,V2,…`.
