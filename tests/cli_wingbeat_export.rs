@@ -192,24 +192,6 @@ fn eval_writes_tip_and_wrist_paths() {
     assert!((r[17][13].parse::<f64>().unwrap() - 0.32).abs() < 1e-12);
 }
 
-fn python(script: &str, files: &[&Path]) -> Vec<String> {
-    let out = Command::new("python3")
-        .arg("-c")
-        .arg(script)
-        .args(files)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "python: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .map(str::to_string)
-        .collect()
-}
-
 /// The CLI's POLYDATA files through VTK's legacy reader (ParaView's), when
 /// python3 has `vtk`; otherwise a note.
 #[test]
@@ -254,7 +236,7 @@ for f in sys.argv[1:]:
     ph = pd.GetArray("phase").GetRange()
     print(d.GetNumberOfPoints(), d.GetNumberOfLines(), ",".join(names), ",".join(cnames), ph[0], ph[1])
 "#;
-    let lines = python(script, &[&postures, &paths]);
+    let lines = readers::run_python("vtk", script, &[&postures, &paths]);
     // 8 closed outlines of 2 × 34 + 1 points.
     assert_eq!(
         lines[0],
@@ -304,7 +286,7 @@ for f in sys.argv[1:]:
     lines = sum(len(c.data) for c in m.cells if c.type == "line")
     print(len(m.points), lines, ",".join(sorted(m.point_data)), ",".join(sorted(m.cell_data)))
 "#;
-    let lines = python(script, &[&postures, &paths]);
+    let lines = readers::run_python("meshio", script, &[&postures, &paths]);
     assert_eq!(
         lines[0],
         format!("{} {} phase downstroke,phase,posture", 8 * 69, 8 * 68)

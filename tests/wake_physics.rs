@@ -3,7 +3,6 @@
 
 mod readers;
 
-use std::process::Command;
 use wingbeat::cli::bench::table4_kinematics;
 use wingbeat::model::geometry::{PathFrame, WingGeometry};
 use wingbeat::model::*;
@@ -575,20 +574,7 @@ print(float(np.max(np.abs(m.point_data["release_time_s"]))))
 f = meshio.read(sys.argv[2])
 print(len(f.points), sorted(f.point_data.keys()))
 "#;
-    let out = Command::new("python3")
-        .arg("-c")
-        .arg(script)
-        .arg(&wake_path)
-        .arg(&field_path)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "meshio failed: {}\n{stdout}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let lines: Vec<&str> = stdout.lines().collect();
+    let lines = readers::run_python("meshio", script, &[&wake_path, &field_path]);
     let n = w.markers.len();
     assert_eq!(lines[0], n.to_string());
     let counts: Vec<usize> = lines[1]
@@ -664,20 +650,7 @@ g = s.GetOutput()
 print(g.GetNumberOfPoints(), " ".join(g.GetDimensions().__repr__().strip("()").split(", ")))
 print(repr(g.GetPointData().GetArray("vorticity_x_per_s").GetValue(60)))
 "#;
-    let out = Command::new("python3")
-        .arg("-c")
-        .arg(script)
-        .arg(&wake_path)
-        .arg(&field_path)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "vtk failed: {}\n{stdout}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let lines: Vec<&str> = stdout.lines().collect();
+    let lines = readers::run_python("vtk", script, &[&wake_path, &field_path]);
     let n = w.markers.len();
     assert_eq!(lines[0], format!("{n} {n} 8 {}", 2 * 3 * 29));
     for key in [

@@ -4,6 +4,7 @@
 //! installs both) a missing reader fails the test instead.
 #![allow(dead_code)]
 
+use std::path::Path;
 use std::process::Command;
 
 /// True when `python3 -c "import MODULE"` works. Without it: a note, or a
@@ -25,4 +26,22 @@ pub fn python_reader(module: &str) -> bool {
         );
     }
     found
+}
+
+/// Runs `python3 -c script files…`, asserts it succeeded (naming `what` and
+/// showing its stderr), and returns its stdout lines.
+pub fn run_python(what: &str, script: &str, files: &[&Path]) -> Vec<String> {
+    let out = Command::new("python3")
+        .arg("-c")
+        .arg(script)
+        .args(files)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{what} failed: {}\n{stdout}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stdout.lines().map(str::to_string).collect()
 }
