@@ -11,6 +11,7 @@
 
 pub mod any;
 pub mod bird;
+pub mod data;
 pub mod error;
 pub mod scan;
 pub mod source;

@@ -33,6 +33,7 @@
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
+use super::data::DataFiles;
 use super::error::{BuildError, PresetError};
 use crate::model::Resolution;
 use crate::model::Variable;
@@ -85,6 +86,10 @@ pub const BUILT_IN: &[(&str, &str)] = &[
         "optimised-sensitivity",
         include_str!("../../presets/studies/optimised-sensitivity.toml"),
     ),
+    (
+        "species-validation",
+        include_str!("../../presets/studies/species-validation.toml"),
+    ),
 ];
 
 #[derive(Deserialize)]
@@ -113,6 +118,8 @@ struct StudyFile {
     axes: Vec<AxisTable>,
     #[serde(default)]
     parts: Vec<crate::study::spec::Part>,
+    #[serde(default)]
+    validation: Option<DataFiles>,
 }
 
 #[derive(Deserialize)]
@@ -152,18 +159,57 @@ pub fn build(
     bird: Option<&str>,
     sets: &[String],
 ) -> Result<(StudySpec, Vec<crate::session::Override>), BuildError> {
-    let mut spec = load(study)?;
-    let overrides = super::any::parse_overrides(bird, sets, || {
+    let (mut spec, mut files) = load_with_files(study)?;
+    let mut overrides = super::any::parse_overrides(bird, sets, || {
         crate::study::spec::set_keys()
             .into_iter()
             .map(|k| k.key)
             .collect()
     })?;
-    for o in &overrides {
-        spec.set(&o.key, &o.value)?;
+    let mut reread = false;
+    for o in &mut overrides {
+        match files.as_mut() {
+            Some(f) if validation_key(&o.key) => {
+                set_data_key(f, o)?;
+                reread = true;
+            }
+            _ => spec.set(&o.key, &o.value)?,
+        }
+    }
+    if let (true, Some(f)) = (reread, &files) {
+        spec.set_validation(f.read()?);
     }
     spec.validate()?;
     Ok((spec, overrides))
+}
+
+fn validation_key(key: &str) -> bool {
+    crate::study::spec::VALIDATION_KEYS
+        .iter()
+        .any(|(k, _)| *k == key)
+}
+
+/// One of a validation study's data keys; a file is recorded by its
+/// absolute path, so a resumed or detached run reads the same file.
+fn set_data_key(files: &mut DataFiles, o: &mut crate::session::Override) -> Result<(), BuildError> {
+    if o.key == "minimum_power_birds" {
+        files.minimum_power_birds = o
+            .value
+            .split(',')
+            .map(str::trim)
+            .filter(|b| !b.is_empty())
+            .map(str::to_string)
+            .collect();
+        return Ok(());
+    }
+    if o.value != super::data::BUILT_IN {
+        let path = std::path::Path::new(&o.value);
+        if let Ok(absolute) = std::fs::canonicalize(path) {
+            o.value = absolute.display().to_string();
+        }
+    }
+    files.set(&o.key, &o.value);
+    Ok(())
 }
 
 /// Name, description and thesis section of every built-in study.
@@ -179,13 +225,26 @@ pub fn list() -> Vec<(String, String, String)> {
 
 /// Load a study by built-in name or TOML path.
 pub fn load(spec: &str) -> Result<StudySpec, PresetError> {
-    super::source::load("study", "study", spec, BUILT_IN, "", parse)
+    Ok(load_with_files(spec)?.0)
+}
+
+/// [`load`], with a validation study's data files (its `[validation]` table).
+pub fn load_with_files(spec: &str) -> Result<(StudySpec, Option<DataFiles>), PresetError> {
+    super::source::load("study", "study", spec, BUILT_IN, "", parse_with_files)
 }
 
 /// Parse a study TOML text; `origin` names it in error messages: the file,
 /// its variables, its bird parameters and axes (through the study's own
 /// `--set` checks), then the whole study.
 pub fn parse(text: &str, origin: &str) -> Result<StudySpec, PresetError> {
+    Ok(parse_with_files(text, origin)?.0)
+}
+
+/// [`parse`], with a validation study's data files, read into the study.
+fn parse_with_files(
+    text: &str,
+    origin: &str,
+) -> Result<(StudySpec, Option<DataFiles>), PresetError> {
     let f: StudyFile = super::source::from_toml(text, origin)?;
     if f.kind != "optimise" {
         return Err(PresetError::parse(
@@ -234,7 +293,17 @@ pub fn parse(text: &str, origin: &str) -> Result<StudySpec, PresetError> {
         axes: Vec::new(),
         summary: f.summary.unwrap_or_else(|| "default".into()),
         parts: f.parts,
+        validation: None,
     };
+    if let Some(files) = &f.validation {
+        if !spec.parts.is_empty() || !f.axes.is_empty() {
+            return Err(PresetError::parse(
+                origin,
+                "a study with [validation] makes its parts from its data: no [[parts]] or [[axes]]",
+            ));
+        }
+        spec.set_validation(files.read()?);
+    }
     for (key, value) in &f.bird_parameters {
         spec.set(key, &value.to_string())
             .map_err(|e| PresetError::setting(origin, "[bird_parameters]: ", e))?;
@@ -252,7 +321,7 @@ pub fn parse(text: &str, origin: &str) -> Result<StudySpec, PresetError> {
             .map_err(|e| PresetError::setting(origin, &format!("[[axes]] {}: ", axis.key), e))?;
     }
     check(&spec, origin)?;
-    Ok(spec)
+    Ok((spec, f.validation))
 }
 
 /// `[bounds]` and `[fixed]`: every variable in one of them (the speed may be
@@ -294,6 +363,12 @@ fn variables(f: &StudyFile, speeds: &Speeds, origin: &str) -> Result<VariableSet
 
 /// The whole study: a known summary, a consistent spec, a mesh in range.
 fn check(spec: &StudySpec, origin: &str) -> Result<(), PresetError> {
+    if (spec.summary == "species-validation") != spec.validation.is_some() {
+        return Err(PresetError::parse(
+            origin,
+            "summary = \"species-validation\" and a [validation] table go together",
+        ));
+    }
     if !crate::study::summary::SUMMARIES.contains(&spec.summary.as_str()) {
         return Err(PresetError::parse(
             origin,

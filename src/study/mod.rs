@@ -31,6 +31,7 @@ pub mod spec;
 pub mod summary;
 pub mod tables;
 pub mod units;
+pub mod validation;
 pub mod wake_study;
 
 pub use any::{AnyStudy, StudyKind};

@@ -412,13 +412,20 @@ fn study_results(spec: &StudySpec, plans: &[PointPlan], points: Vec<PointResult>
         .first()
         .map(|p| p.final_model.bird().name.clone())
         .unwrap_or_default();
+    let mut tables = super::tables::point_tables(&points);
+    if let Some(data) = &spec.validation {
+        tables.insert(
+            0,
+            super::validation::assess(&spec.variables, data, &points).table(),
+        );
+    }
     StudyResults {
         schema_version: RESULTS_SCHEMA_VERSION,
         study: spec.name.clone(),
         bird: bird_name,
         session: String::new(),
         settings: spec.clone(),
-        tables: super::tables::point_tables(&points),
+        tables,
         points,
         summary,
         wake: None,

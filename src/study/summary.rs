@@ -64,6 +64,7 @@ pub const SUMMARIES: &[&str] = &[
     "acceleration",
     "climb",
     "optimised-sensitivity",
+    "species-validation",
 ];
 
 /// The points of one group (one part and axis combination), in speed order.
@@ -177,7 +178,9 @@ pub fn summarise(spec: &StudySpec, points: &[PointResult]) -> Value {
             })).collect::<Vec<_>>(),
         })
     };
-    if spec.summary != "default" {
+    if let Some(data) = &spec.validation {
+        summary["headline"] = super::validation::assess(&spec.variables, data, points).headline();
+    } else if spec.summary != "default" {
         summary["headline"] = super::headline::headline(&spec.summary, &gs);
     }
     summary

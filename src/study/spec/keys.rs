@@ -52,6 +52,27 @@ pub fn apply_bird_overrides(bird: &mut Bird, overrides: &[(String, f64)]) {
     }
 }
 
+/// The keys only a validation study takes (its data files are read by the
+/// preset layer, `preset::study::build`).
+pub const VALIDATION_KEYS: &[(&str, &str)] = &[
+    (
+        "data",
+        "species-validation: the observations, a CSV file like presets/data/wingbeat-measurements.csv (built-in: the shipped copy)",
+    ),
+    (
+        "pigeon_data",
+        "species-validation: the pigeon over speed, a CSV file like presets/data/pigeon-speed-kinematics.csv",
+    ),
+    (
+        "reference_data",
+        "species-validation: characteristic speeds, a CSV file like presets/data/reference-speeds.csv",
+    ),
+    (
+        "minimum_power_birds",
+        "species-validation: B1,B2,…: birds whose minimum-power speed is found with speed free (none: empty)",
+    ),
+];
+
 /// One `--set` key: its name and what it takes.
 pub struct SetKey {
     /// The key, e.g. `bounds.elevation_deg`.
@@ -104,6 +125,9 @@ pub fn set_keys() -> Vec<SetKey> {
     .into();
     for (key, lo, hi) in BIRD_KEYS {
         keys.push((key.to_string(), format!("bird parameter, {lo}–{hi}")));
+    }
+    for (key, help) in VALIDATION_KEYS {
+        keys.push((key.to_string(), help.to_string()));
     }
     keys.push((
         "axes.KEY".into(),
@@ -163,8 +187,37 @@ fn unknown_key(key: &str) -> SetError {
 }
 
 impl StudySpec {
+    /// `--set` on a validation study: its birds and speeds come from its
+    /// data, its data files and minimum-power birds are the preset layer's
+    /// (`preset::study::build` reads them); every other key as for any study.
+    fn set_in_validation(&mut self, key: &str, value: &str) -> Result<(), SetError> {
+        match key {
+            "bird" | "speeds" => Err(SetError::NotHere {
+                key: key.into(),
+                reason: "a validation study takes every bird and speed from its data (--set data=FILE; docs/validation.md)".into(),
+            }),
+            k if k.starts_with("axes.") => Err(SetError::NotHere {
+                key: key.into(),
+                reason: "a validation study has one part per bird of its data and no sweep axes".into(),
+            }),
+            k if VALIDATION_KEYS.iter().any(|(v, _)| *v == k) => Err(SetError::NotHere {
+                key: key.into(),
+                reason: "a validation study's data files and minimum-power birds are read when the study is built (wingbeat run species-validation --set data=FILE)".into(),
+            }),
+            _ => {
+                let data = self.validation.take();
+                let applied = self.set(key, value);
+                self.validation = data;
+                applied
+            }
+        }
+    }
+
     /// Apply one `--set KEY=VALUE`.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), SetError> {
+        if self.validation.is_some() {
+            return self.set_in_validation(key, value);
+        }
         match key {
             "bird" => self.bird = value.to_string(),
             "cost" => self.cost = by_name(key, value)?,
@@ -194,6 +247,12 @@ impl StudySpec {
             "resolution.search_elements" => self.search_resolution.elements = elements(key, value)?,
             "resolution.search_timesteps" => {
                 self.search_resolution.timesteps = timesteps(key, value)?
+            }
+            k if VALIDATION_KEYS.iter().any(|(v, _)| *v == k) => {
+                return Err(SetError::NotHere {
+                    key: key.into(),
+                    reason: "only a validation study (species-validation) takes its data files and minimum-power birds".into(),
+                })
             }
             _ => {
                 if let Some(&(_, lo, hi)) = BIRD_KEYS.iter().find(|(k, _, _)| *k == key) {

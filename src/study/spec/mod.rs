@@ -6,12 +6,13 @@
 mod keys;
 mod points;
 
-pub use keys::{apply_bird_overrides, set_keys, SetKey, BIRD_KEYS};
+pub use keys::{apply_bird_overrides, set_keys, SetKey, BIRD_KEYS, VALIDATION_KEYS};
 
 use serde::{Deserialize, Serialize};
 
 use super::error::{FieldError, SetError};
 use super::flight::{Cost, Setting, VariableSet};
+use super::validation::ValidationData;
 use crate::model::{Resolution, Variable, Variant};
 
 /// The flight speeds of a study.
@@ -67,6 +68,11 @@ pub struct StudySpec {
     /// the study (and may have its own axes); no parts = one part.
     #[serde(default)]
     pub parts: Vec<Part>,
+    /// A validation study's measurements: its parts are made from them
+    /// (one per bird, [`ValidationData::parts`]) and its summary compares
+    /// the results with them (docs/validation.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validation: Option<ValidationData>,
 }
 
 /// One part of a study (e.g. "E = 0", "E = 1", "E free").
@@ -92,6 +98,13 @@ pub struct Axis {
 }
 
 impl StudySpec {
+    /// Make this a validation study of `data`: its parts become one per
+    /// bird of the data ([`ValidationData::parts`]).
+    pub fn set_validation(&mut self, data: ValidationData) {
+        self.parts = data.parts();
+        self.validation = Some(data);
+    }
+
     /// Check the whole spec is consistent (after all overrides).
     pub fn validate(&self) -> Result<(), SetError> {
         if !self.parts.is_empty() {

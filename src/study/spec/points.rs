@@ -17,6 +17,7 @@ impl StudySpec {
         for part in &self.parts {
             let mut spec = self.clone();
             spec.parts.clear();
+            spec.validation = None;
             for kv in &part.sets {
                 let (k, v) = kv.split_once('=').expect("part overrides are validated");
                 spec.set(k, v).expect("part overrides are validated");
@@ -33,6 +34,7 @@ impl StudySpec {
         for part in &self.parts {
             let mut spec = self.clone();
             spec.parts.clear();
+            spec.validation = None;
             for kv in &part.sets {
                 let in_part = |source| SetError::Part {
                     part: part.name.clone(),
