@@ -2,15 +2,25 @@
 //! measurements and the one-wing values the model uses, each with the rule
 //! that gave it (docs/species.md §3).
 
-use serde_json::json;
-
 use super::error::CliResult;
-use super::output::{fixed, print_json};
+use super::output::{fixed, print_document};
 use crate::preset;
 use crate::preset::bird::BirdSummary;
 
+/// Version of the `presets --json` document.
+pub const PRESETS_SCHEMA_VERSION: u32 = 1;
+
+/// The document of `wingbeat presets --json` (docs/formats.md#presets-json).
+#[derive(Debug, Clone, serde::Serialize, schemars::JsonSchema)]
+pub struct PresetsDocument {
+    /// [`PRESETS_SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// Every listed preset.
+    pub presets: Vec<PresetRow>,
+}
+
 /// One row of the preset listing.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, schemars::JsonSchema)]
 pub struct PresetRow {
     /// Preset name (what `--bird` or `wingbeat run` takes).
     pub name: String,
@@ -59,7 +69,10 @@ pub fn rows(kind: Option<PresetKind>) -> Vec<PresetRow> {
 pub fn run(kind: Option<PresetKind>, json_output: bool) -> CliResult {
     let rows = rows(kind);
     if json_output {
-        return print_json(&json!({ "presets": rows }));
+        return print_document(&PresetsDocument {
+            schema_version: PRESETS_SCHEMA_VERSION,
+            presets: rows,
+        });
     }
     let (birds, studies): (Vec<&PresetRow>, Vec<&PresetRow>) =
         rows.iter().partition(|r| r.bird.is_some());

@@ -82,7 +82,7 @@ pub fn body_width_circular(frontal_area_m2: f64) -> f64 {
 }
 
 /// What a biologist measured. Only the mass is required.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Measurements {
     /// Body mass `m` (kg).
     pub mass_kg: f64,
@@ -140,7 +140,7 @@ impl FieldNames {
 }
 
 /// Which rule gave a value (docs/species.md §3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum Rule {
     /// Measured: given as it was measured.
@@ -226,7 +226,7 @@ impl Rule {
 }
 
 /// One derived value and the rule that gave it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Derived {
     /// The value (SI units).
     pub value: f64,
@@ -241,7 +241,7 @@ impl Derived {
 }
 
 /// Every thesis parameter of a bird from its measurements, each with its rule.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Derivation {
     /// What was measured.
     pub measured: Measurements,

@@ -13,6 +13,7 @@ pub mod any;
 pub mod bird;
 pub mod data;
 pub mod error;
+pub mod provenance;
 pub mod scan;
 pub mod source;
 pub mod study;

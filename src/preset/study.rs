@@ -231,6 +231,7 @@ pub fn load(spec: &str) -> Result<StudySpec, PresetError> {
 /// [`load`], with a validation study's data files (its `[validation]` table).
 pub fn load_with_files(spec: &str) -> Result<(StudySpec, Option<DataFiles>), PresetError> {
     super::source::load("study", "study", spec, BUILT_IN, "", parse_with_files)
+        .map(|(value, _)| value)
 }
 
 /// Parse a study TOML text; `origin` names it in error messages: the file,

@@ -12,15 +12,20 @@
 //! name the file (or the command line) and the key.
 
 mod measured;
+mod record;
 mod summary;
 
 use serde::Deserialize;
 
 use super::error::PresetError;
 use crate::model::species::{Derivation, MASS_RANGE_KG};
-use crate::model::{Bird, Planform, SectionCoefficients};
+use crate::model::{Bird, SectionCoefficients};
 use crate::study::error::BirdError;
 pub use measured::{looks_measured, COMMAND_LINE, COMMAND_LINE_HELP};
+pub use record::{
+    BirdOverride, BirdParameters, BirdRecord, BirdSource, BodyParameters, EnvironmentParameters,
+    WingParameters,
+};
 pub use summary::{summaries, summary, BirdSummary};
 
 /// `(name, TOML text)` of bird files in `presets/birds/`, by file name.
@@ -91,7 +96,9 @@ pub const BUILT_IN: &[(&str, &str)] = bird_files![
 pub const ALLOMETRIC_MASS_RANGE: (f64, f64) = MASS_RANGE_KG;
 
 /// How a bird's parameters were obtained.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum Form {
     /// The thesis's parameters, given in an explicit file.
@@ -135,37 +142,10 @@ struct ExplicitFile {
     description: String,
     #[allow(dead_code)]
     kind: String,
-    body: BodyTable,
-    wing: WingTable,
+    body: BodyParameters,
+    wing: WingParameters,
     aero: SectionCoefficients,
-    environment: EnvironmentTable,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct BodyTable {
-    mass_kg: f64,
-    frontal_area_m2: f64,
-    drag_coefficient: f64,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct WingTable {
-    length_m: f64,
-    area_m2: f64,
-    mass_kg: f64,
-    radius_of_gyration_m: f64,
-    hand_ratio: f64,
-    max_circumduction_deg: f64,
-    planform: Planform,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct EnvironmentTable {
-    air_density_kg_m3: f64,
-    gravity_m_s2: f64,
+    environment: EnvironmentParameters,
 }
 
 /// Resolve a `--bird` argument: measurements (`mass:KG`, `mass:KG,span:M,area:M2`,
@@ -176,17 +156,50 @@ pub fn load(spec: &str) -> Result<Bird, PresetError> {
 
 /// [`load`], with the bird's description and derivation.
 pub fn load_described(spec: &str) -> Result<LoadedBird, PresetError> {
+    Ok(resolve_spec(spec)?.0)
+}
+
+/// The record of the bird `spec` (measurements such as `mass:KG`, a
+/// built-in name or a TOML path) as a study with the bird overrides
+/// `overrides` flies it: its source (a file by absolute path and the
+/// SHA-256 of the bytes parsed; the measurements of the command line),
+/// every parameter, and for a bird from measurements the rule that gave
+/// each derived value (docs/formats.md#provenance-bird).
+pub fn record(spec: &str, overrides: &[(String, f64)]) -> Result<BirdRecord, PresetError> {
+    let (loaded, source) = resolve_spec(spec)?;
+    Ok(
+        BirdRecord::new(spec, loaded.form.name(), source, &loaded.bird, overrides)
+            .with_derivation(loaded.derivation),
+    )
+}
+
+/// The bird `spec` as loaded, and where it came from.
+fn resolve_spec(spec: &str) -> Result<(LoadedBird, BirdSource), PresetError> {
     if looks_measured(spec) {
-        return measured::from_command_line(spec);
+        let loaded = measured::from_command_line(spec)?;
+        let measured = loaded
+            .derivation
+            .as_ref()
+            .map(|d| d.measured)
+            .expect("a bird from measurements has its derivation");
+        let source = if loaded.form == Form::Allometric {
+            BirdSource::Allometric {
+                mass_kg: measured.mass_kg,
+            }
+        } else {
+            BirdSource::Measured { measured }
+        };
+        return Ok((loaded, source));
     }
-    super::source::load(
+    let (loaded, text) = super::source::load(
         "bird",
         "bird",
         spec,
         BUILT_IN,
         &format!(", or {COMMAND_LINE_HELP}"),
         parse_described,
-    )
+    )?;
+    Ok((loaded, BirdSource::Preset(text.source())))
 }
 
 /// [`load`] as a [`BirdResolver`](crate::study::run::BirdResolver): what
@@ -242,22 +255,13 @@ pub fn parse_described(text: &str, origin: &str) -> Result<LoadedBird, PresetErr
 }
 
 fn explicit_bird(f: ExplicitFile) -> Bird {
-    Bird {
-        name: f.name,
-        body_mass_kg: f.body.mass_kg,
-        body_frontal_area_m2: f.body.frontal_area_m2,
-        body_drag_coefficient: f.body.drag_coefficient,
-        wing_length_m: f.wing.length_m,
-        wing_area_m2: f.wing.area_m2,
-        wing_mass_kg: f.wing.mass_kg,
-        radius_of_gyration_m: f.wing.radius_of_gyration_m,
-        hand_ratio: f.wing.hand_ratio,
-        max_circumduction_deg: f.wing.max_circumduction_deg,
-        planform: f.wing.planform,
-        section: f.aero,
-        air_density_kg_m3: f.environment.air_density_kg_m3,
-        gravity_m_s2: f.environment.gravity_m_s2,
+    BirdParameters {
+        body: f.body,
+        wing: f.wing,
+        aero: f.aero,
+        environment: f.environment,
     }
+    .bird(&f.name)
 }
 
 /// Every built-in bird: name, description, form and derived values.

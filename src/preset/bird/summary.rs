@@ -9,7 +9,7 @@ use crate::model::species::{Derived, Rule};
 use crate::preset::error::PresetError;
 
 /// A bird's measurements and derived one-wing values, with their rules.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct BirdSummary {
     /// Preset name, file path or command-line measurements.
     pub name: String,

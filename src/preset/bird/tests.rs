@@ -134,3 +134,33 @@ fn summaries_carry_the_rules() {
     assert_eq!(h.form, Form::Allometric);
     assert!(!h.warnings.is_empty());
 }
+
+/// Issue 13's record of a bird from measurements: its kind, what was
+/// measured, every parameter flown and the rule of each derived value.
+#[test]
+fn a_measured_bird_is_recorded_with_its_measurements_and_rules() {
+    let r = record("mass:0.4,span:0.67,area:0.065", &[]).unwrap();
+    assert_eq!(r.form, "measured");
+    let BirdSource::Measured { measured } = &r.source else {
+        panic!("source {:?}", r.source);
+    };
+    assert_eq!(measured.wingspan_m, Some(0.67));
+    let d = r.derivation.as_ref().expect("a derivation");
+    assert_eq!(r.parameters.wing.length_m, d.wing_length_m.value);
+    assert_eq!(r.parameters.wing.area_m2, d.wing_area_m2.value);
+    assert_eq!(r.bird(), load("mass:0.4,span:0.67,area:0.065").unwrap());
+    // mass alone stays allometric, a measured file is recorded by its preset
+    // source with its derivation, an explicit file has none.
+    let a = record("mass:0.4", &[]).unwrap();
+    assert_eq!(a.form, "allometric");
+    assert_eq!(a.source, BirdSource::Allometric { mass_kg: 0.4 });
+    let w = record("common-wood-pigeon", &[]).unwrap();
+    assert_eq!(w.form, "measured");
+    assert!(matches!(w.source, BirdSource::Preset(_)));
+    assert_eq!(w.derivation.unwrap().measured.wing_area_m2, Some(0.0797));
+    assert!(record("pigeon", &[]).unwrap().derivation.is_none());
+    // the record survives its JSON form (resume and rerun read it back).
+    let json = serde_json::to_string(&r).unwrap();
+    let back: BirdRecord = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, r);
+}

@@ -22,7 +22,7 @@ use super::spec::Part;
 
 /// One published observation of a bird at a speed (a row of
 /// `presets/data/wingbeat-measurements.csv` or of the pigeon's table).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Observation {
     /// The bird preset the model uses for it.
     pub bird: String,
@@ -56,7 +56,7 @@ pub struct Observation {
 }
 
 /// A characteristic speed of a bird from `presets/data/reference-speeds.csv`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ReferenceSpeed {
     /// The bird preset.
     pub bird: String,
@@ -73,7 +73,7 @@ pub struct ReferenceSpeed {
 }
 
 /// The measurements a validation study compares with, and where they were read.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ValidationData {
     /// Where the observations were read (`built-in presets/data/…` or a path).
     pub measurements_file: String,
