@@ -92,6 +92,42 @@ fn launch_form_and_its_errors() {
 }
 
 #[test]
+fn launch_form_bird_choice() {
+    let home = Home::empty();
+    let mut app = home.app();
+    press(&mut app, KeyCode::Char('r'));
+    // → on the bird field picks the next built-in bird (pigeon,
+    // hummingbird, allometric-1kg, then the species lightest first); ←
+    // goes back and wraps to the heaviest of the species library.
+    press(&mut app, KeyCode::Right);
+    press(&mut app, KeyCode::Right);
+    press(&mut app, KeyCode::Right);
+    let text = render(&app, 120, 40, &home);
+    assert!(text.contains("rufous-hummingbird"), "{text}");
+    press(&mut app, KeyCode::Left);
+    press(&mut app, KeyCode::Left);
+    press(&mut app, KeyCode::Left);
+    press(&mut app, KeyCode::Left);
+    snap("launch_form_bird_picked", &home, &app);
+    let text = render(&app, 120, 40, &home);
+    assert!(
+        text.contains("whooper-swan") && !text.contains('✗'),
+        "{text}"
+    );
+    // Measurements typed into the field are a bird too.
+    ctrl(&mut app, 'u');
+    type_str(&mut app, "mass:0.3,span:0.62,area:0.06");
+    snap("launch_form_bird_measured", &home, &app);
+    let text = render(&app, 120, 40, &home);
+    assert!(!text.contains('✗'), "{text}");
+    // A span shorter than the body is refused with the reason.
+    ctrl(&mut app, 'u');
+    type_str(&mut app, "mass:0.3,span:0.05,area:0.06");
+    let text = render(&app, 120, 40, &home);
+    assert!(text.contains('✗'), "{text}");
+}
+
+#[test]
 fn launch_form_failure_from_the_cli() {
     let home = Home::empty();
     let mut app = home.app();

@@ -16,6 +16,7 @@ pub mod record;
 pub mod run;
 pub mod show;
 pub mod slurm;
+pub mod validation;
 
 use clap::{Parser, Subcommand};
 

@@ -280,5 +280,8 @@ pub fn results_table(r: &StudyResults) -> String {
             ));
         }
     }
+    if let Some(text) = r.summary.get("headline").and_then(super::validation::text) {
+        out.push_str(&text);
+    }
     out
 }

@@ -280,6 +280,8 @@ pub static KEYS: &[Binding] = &[
     b!(&[Key::Down, Key::Tab], "↓/Tab", "next field", "next field", Action::Down, &[C::Launch, C::Export], false),
     b!(&[Key::Left], "←→", "choose", "previous / next choice (what, format)", Action::ChoicePrev, &[C::Export], true),
     b!(&[Key::Right], "→", "next choice", "next choice (what, format)", Action::ChoiceNext, &[C::Export], false),
+    b!(&[Key::Left], "←→", "bird", "on the bird field: previous / next built-in bird (or type a file or mass:KG,span:M,area:M2)", Action::ChoicePrev, &[C::Launch], false),
+    b!(&[Key::Right], "→", "next bird", "on the bird field: next built-in bird", Action::ChoiceNext, &[C::Launch], false),
     b!(&[Key::Enter], "Enter", "launch", "launch the job (only when every field is valid)", Action::Open, &[C::Launch], true),
     b!(&[Key::Enter], "Enter", "write", "write the export file", Action::Open, &[C::Export], true),
     b!(&[Key::Enter], "Enter", "rename", "save the new name", Action::Open, &[C::Rename], true),

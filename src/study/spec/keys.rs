@@ -111,7 +111,7 @@ pub fn set_keys() -> Vec<SetKey> {
         POINTS_PER_VARIABLE,
     );
     let mut keys: Vec<(String, String)> = [
-        ("bird", "bird preset, TOML file or mass:KG".to_string()),
+        ("bird", "bird preset (←→ in the workbench), TOML file, mass:KG, or measurements mass:KG,span:M,area:M2 (docs/species.md)".to_string()),
         ("cost", names(&Cost::ALL.map(|c| c.name()))),
         ("model", names(&Variant::ALL.map(|v| v.name()))),
         ("speeds", "free | START:STOP:STEP | V1,V2,… (m/s)".into()),

@@ -171,7 +171,28 @@ impl LaunchForm {
         self.validate();
     }
 
-    /// Handles a key: `↑↓` field, typing, `Enter` launches when every field
+    /// On the bird field, picks the previous (`-1`) or next (`+1`) built-in
+    /// bird (the thesis's birds, then the species library lightest to
+    /// heaviest, docs/species.md §7), wrapping; a typed bird (a file, or
+    /// measurements `mass:KG,span:M,area:M2`) steps to the first or last.
+    pub fn choose_bird(&mut self, delta: isize) {
+        if self.current().kind != FieldKind::Key("bird".into()) {
+            return;
+        }
+        let names: Vec<&str> = preset::bird::BUILT_IN.iter().map(|(n, _)| *n).collect();
+        let n = names.len() as isize;
+        let at = names.iter().position(|b| *b == self.current().value.trim());
+        let next = match at {
+            Some(i) => (i as isize + delta).rem_euclid(n),
+            None if delta > 0 => 0,
+            None => n - 1,
+        };
+        self.current().value = names[next as usize].to_string();
+        self.launch_error = None;
+        self.validate();
+    }
+
+    /// Handles a key: `↑↓` field, typing, `←→` the bird, `Enter` launches when every field
     /// is valid (the job is the runtime's to start; the form stays open,
     /// launching, until it answers).
     pub fn on_key(&mut self, action: Option<Action>, typed: Option<char>) -> Reply {
@@ -181,6 +202,8 @@ impl LaunchForm {
             (Some(Action::Down), _) => self.step(1),
             (Some(Action::Backspace), _) => self.backspace(),
             (Some(Action::ClearField), _) => self.clear(),
+            (Some(Action::ChoicePrev), _) => self.choose_bird(-1),
+            (Some(Action::ChoiceNext), _) => self.choose_bird(1),
             (Some(Action::Open), _) => return self.launch(),
             (_, Some(c)) => self.type_char(c),
             _ => {}
@@ -328,6 +351,35 @@ mod tests {
         }
         let e = f.fields[i].error.clone().unwrap();
         assert!(e.contains("1 ≤ shards ≤ 64"), "{e}");
+    }
+
+    #[test]
+    fn the_bird_is_picked_from_the_library_or_typed_as_measurements() {
+        let mut f = LaunchForm::new("min-power-cruise").unwrap();
+        assert_eq!(f.fields[0].value, "pigeon");
+        f.on_key(Some(Action::ChoiceNext), None);
+        assert_eq!(f.fields[0].value, "hummingbird");
+        f.on_key(Some(Action::ChoicePrev), None);
+        f.on_key(Some(Action::ChoicePrev), None);
+        assert_eq!(f.fields[0].value, "whooper-swan", "wraps to the heaviest");
+        assert!(f.is_valid());
+        assert_eq!(f.sets(), ["bird=whooper-swan"]);
+        f.clear();
+        for c in "mass:0.3,span:0.62,area:0.06".chars() {
+            f.type_char(c);
+        }
+        assert!(f.is_valid(), "{:?}", f.fields[0].error);
+        assert_eq!(f.sets(), ["bird=mass:0.3,span:0.62,area:0.06"]);
+        f.on_key(Some(Action::ChoiceNext), None);
+        assert_eq!(
+            f.fields[0].value, "pigeon",
+            "a typed bird steps to the first"
+        );
+        // ←→ pick only on the bird field.
+        f.selected = 2;
+        let before = f.fields[2].value.clone();
+        f.on_key(Some(Action::ChoiceNext), None);
+        assert_eq!(f.fields[2].value, before);
     }
 
     #[test]
