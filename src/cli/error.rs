@@ -128,6 +128,7 @@ fn job_code(e: &JobError) -> i32 {
         | JobError::FromWithoutResults { .. }
         | JobError::UnknownSolution { .. }
         | JobError::NothingToRerun
+        | JobError::NoRecord { .. }
         | JobError::Slurm(_) => BAD_INPUT,
         JobError::WorkerWithoutSession
         | JobError::Wake(_)

@@ -13,7 +13,9 @@ pub mod output;
 pub mod presets;
 pub mod progress;
 pub mod record;
+pub mod rerun;
 pub mod run;
+pub mod schema;
 pub mod show;
 pub mod slurm;
 
@@ -67,6 +69,10 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run a session's study again from its provenance record and say whether the numbers agree.
+    Rerun(rerun::RerunArgs),
+    /// Print the JSON Schema of a document wingbeat writes (without a name: list them).
+    Schema(schema::SchemaArgs),
     /// Export solutions or a solution's time histories from a session.
     Export(export::ExportArgs),
     /// Measure the speed of the model on this machine.
@@ -98,6 +104,8 @@ pub fn main() -> Start {
         Some(Command::Slurm(args)) => slurm::run(args),
         Some(Command::Sessions { json }) => show::sessions(*json),
         Some(Command::Show { session, json }) => show::show(session, *json),
+        Some(Command::Rerun(args)) => rerun::run(args),
+        Some(Command::Schema(args)) => schema::run(args),
         Some(Command::Export(args)) => export::run(args),
         Some(Command::Bench(args)) => bench::run(args),
     };

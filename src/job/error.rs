@@ -69,6 +69,14 @@ pub enum JobError {
     /// `wingbeat rerun` of a record that holds no study.
     #[error("the session's record holds no study to run again")]
     NothingToRerun,
+    /// `wingbeat rerun SOURCE` where SOURCE holds no provenance record.
+    #[error("rerun {given}: {why} (give a session, a results document, a JSON export or an export's .meta.json sidecar)")]
+    NoRecord {
+        /// What was given.
+        given: String,
+        /// Why no record was found there.
+        why: String,
+    },
     /// The internal `--worker` flag without its session.
     #[error("worker without --session")]
     WorkerWithoutSession,

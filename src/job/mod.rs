@@ -22,6 +22,7 @@
 //! | [`control`] | cancel flag, threads, progress, checkpoints, [`Observer`] |
 //! | [`finish`] | finished / cancelled / failed, placeholder settings |
 //! | [`record`] | the provenance record in the session |
+//! | [`rerun`] | `wingbeat rerun`: a run repeated from its record, compared |
 //! | [`histories`] | stored time histories of every solution |
 //! | [`error`] | [`JobError`] |
 //!
@@ -38,6 +39,7 @@ pub mod merge;
 pub mod optimise;
 pub mod plan;
 pub mod record;
+pub mod rerun;
 pub mod scan;
 pub mod shard;
 pub mod slurm;

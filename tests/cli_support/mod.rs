@@ -52,6 +52,14 @@ pub fn comparable(mut v: serde_json::Value) -> serde_json::Value {
     v
 }
 
+/// The overrides of a small, quick optimisation: 2 mesh points per
+/// variable, a coarse final resolution.
+pub const SMALL: &[&str] = &[
+    "mesh.points_per_variable=2",
+    "resolution.elements=16",
+    "resolution.timesteps=100",
+];
+
 /// `run STUDY` with these overrides, then `extra`.
 pub fn run_args(study: &str, sets: &[&str], extra: &[&str]) -> Vec<String> {
     let mut args = vec!["run".to_string(), study.to_string()];
@@ -67,4 +75,26 @@ pub fn run_args(study: &str, sets: &[&str], extra: &[&str]) -> Vec<String> {
 pub fn manifest(dir: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join("manifest.json")).unwrap();
     serde_json::from_str(&text).unwrap()
+}
+
+/// `export SESSION --what WHAT --format FORMAT --out OUT EXTRA…`, which
+/// must succeed.
+pub fn export(home: &Path, session: &str, what: &str, format: &str, out: &Path, extra: &[&str]) {
+    let mut args = vec![
+        "export",
+        session,
+        "--what",
+        what,
+        "--format",
+        format,
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend(extra);
+    let run = wingbeat(home, &args);
+    assert!(
+        run.status.success(),
+        "export {what}: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
 }
