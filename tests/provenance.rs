@@ -91,7 +91,12 @@ fn a_custom_bird_file_is_recorded_by_value_and_rerun_after_it_is_deleted() {
     assert_eq!(again["run"]["rerun_of"], id);
     assert_eq!(again["run"]["threads"], 1);
     assert_eq!(again["inputs"]["bird"], *bird, "the same bird, by value");
-    assert_eq!(report["program_differs"], Value::Null, "{report}");
+    // One binary ran both; `program_differs` is null unless it was built
+    // from a modified tree, which the commit does not identify.
+    assert_eq!(report["recorded_program"], report["program"]);
+    if report["program"]["dirty"] == false {
+        assert_eq!(report["program_differs"], Value::Null, "{report}");
+    }
 }
 
 #[test]
