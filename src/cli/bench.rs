@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 use super::error::{CliError, CliResult};
 use super::output::print_json;
 use crate::model::{Bird, EvalOptions, FlightCondition, Kinematics, Resolution, WingModel};
+use crate::study::wake_study::WakeControl;
 
 /// What to benchmark.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -173,7 +174,10 @@ fn bench_wake(args: &BenchArgs) -> CliResult {
             &kin,
             &cond,
             &spec.settings,
-            &|_, _| {},
+            WakeControl {
+                progress: &|_, _| {},
+                cancel: &std::sync::atomic::AtomicBool::new(false),
+            },
         )
         .map_err(|e| CliError::Failure(format!("wake: {e}")))?;
     let wall = t.elapsed().as_secs_f64();

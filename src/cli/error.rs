@@ -131,7 +131,6 @@ fn job_code(e: &JobError) -> i32 {
         JobError::WorkerWithoutSession
         | JobError::Wake(_)
         | JobError::Cancelled { .. }
-        | JobError::WakeSourceCancelled
         | JobError::Histories(_)
         | JobError::NoWakeSolution
         | JobError::WorkerGone { .. }

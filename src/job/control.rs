@@ -13,6 +13,11 @@ use crate::study::run::{
     BirdResolver, CheckpointError, Checkpoints, ProgressUpdate, RunControl, UnitRecord,
 };
 
+/// How often a running job refreshes its heartbeat in `progress.json`
+/// from a background thread (well inside the 30 s after which readers call
+/// a job interrupted, `session::DEFAULT_STALE_AFTER`).
+pub const HEARTBEAT: Duration = Duration::from_secs(5);
+
 /// Raised by SIGTERM, SIGINT and SIGHUP (see [`install_cancel_handlers`]):
 /// the run stops at the next start.
 pub static CANCEL: AtomicBool = AtomicBool::new(false);
@@ -83,7 +88,7 @@ pub fn with_run_control<R: Send>(
 ) -> Result<R> {
     let resolve = crate::preset::bird::resolve;
     let writer = Arc::new(session.progress_writer(0, "search"));
-    let heartbeat = writer.start_heartbeat(Duration::from_secs(5));
+    let heartbeat = writer.start_heartbeat(HEARTBEAT);
     observer.search_started(label);
     let report = |u: ProgressUpdate| {
         let _ = writer.set_total(u.total as u64);
@@ -107,6 +112,11 @@ pub fn with_run_control<R: Send>(
     heartbeat.stop();
     let _ = writer.flush();
     Ok(outcome)
+}
+
+/// Runs `work` on `threads` workers (default: all cores).
+pub fn in_pool<R: Send>(threads: Option<usize>, work: impl FnOnce() -> R + Send) -> Result<R> {
+    Ok(thread_pool(threads)?.install(work))
 }
 
 fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {

@@ -141,9 +141,6 @@ pub enum JobError {
         /// The session directory.
         session: PathBuf,
     },
-    /// A signal stopped the optimisation a wake study runs first.
-    #[error("cancelled")]
-    WakeSourceCancelled,
     /// The stored time histories could not be written.
     #[error("{0}")]
     Histories(String),

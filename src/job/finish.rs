@@ -21,8 +21,7 @@ pub fn finished(session: &Session, results: &StudyResults, message: Option<Strin
 pub fn study_stopped(session: &Session, study: &str, e: StudyError) -> JobError {
     match e {
         StudyError::Cancelled => {
-            if let Err(e) =
-                session.mark_ended(Status::Cancelled, Some("cancelled by signal".into()))
+            if let Err(e) = session.mark_ended(Status::Cancelled, Some(CANCELLED_BY_SIGNAL.into()))
             {
                 return e.into();
             }
@@ -41,14 +40,17 @@ pub fn study_stopped(session: &Session, study: &str, e: StudyError) -> JobError 
 /// Records that a scan or wake stopped with `e`: `cancelled` when a signal
 /// asked for it, else `failed`; returns `e`.
 pub fn stopped(session: &Session, e: JobError) -> JobError {
-    let status = if cancelled() {
-        Status::Cancelled
+    let (status, message) = if cancelled() || matches!(e, JobError::Cancelled { .. }) {
+        (Status::Cancelled, CANCELLED_BY_SIGNAL.to_string())
     } else {
-        Status::Failed
+        (Status::Failed, e.to_string())
     };
-    let _ = session.mark_ended(status, Some(e.to_string()));
+    let _ = session.mark_ended(status, Some(message));
     e
 }
+
+/// The manifest's message of a run a signal stopped.
+pub const CANCELLED_BY_SIGNAL: &str = "cancelled by signal";
 
 /// The settings a results document of a scan or a wake study without an
 /// optimisation carries for readers that need one: the defaults of

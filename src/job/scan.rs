@@ -1,7 +1,7 @@
 //! A scan into its session: evaluations at fixed kinematics, its tables and
 //! summary in a results document (a scan has no points).
 
-use super::control::{install_cancel_handlers, CANCEL};
+use super::control::{install_cancel_handlers, CANCEL, HEARTBEAT};
 use super::error::{JobError, Result};
 use super::finish::{finished, placeholder_settings, stopped};
 use crate::session::Session;
@@ -13,12 +13,15 @@ pub fn execute(session: &Session, spec: &ScanSpec) -> Result<StudyResults> {
     install_cancel_handlers();
     let bird = crate::preset::bird::load(&spec.bird)?;
     session.mark_started()?;
-    let writer = session.progress_writer(0, "scan");
+    let writer = std::sync::Arc::new(session.progress_writer(0, "scan"));
+    let heartbeat = writer.start_heartbeat(HEARTBEAT);
     let progress = |done: usize, total: usize| {
         let _ = writer.set_total(total as u64);
         let _ = writer.set_done(done as u64);
     };
-    let out = match run_scan(spec, &bird, &CANCEL, &progress) {
+    let out = run_scan(spec, &bird, &CANCEL, &progress);
+    heartbeat.stop();
+    let out = match out {
         Ok(out) => out,
         Err(e) => return Err(stopped(session, JobError::Scan(e))),
     };

@@ -3,17 +3,20 @@
 //! like any study, or given directly), the free wake and field planes of
 //! every case (`wake-N`, `field-N`), then the tables and results document.
 
-use super::control::{install_cancel_handlers, Observer};
+use std::sync::Arc;
+
+use super::control::{in_pool, install_cancel_handlers, Observer, CANCEL, HEARTBEAT};
 use super::error::{JobError, Result};
 use super::finish::{finished, placeholder_settings, stopped};
 use super::histories;
 use super::optimise::optimise;
-use crate::model::Bird;
+use crate::model::{Bird, FlightCondition, Kinematics};
 use crate::session::{self, names, Session};
 use crate::study::replay;
 use crate::study::results::{StudyResults, RESULTS_SCHEMA_VERSION};
 use crate::study::run::StudyError;
-use crate::study::wake_study::{wake_tables, WakeCase, WakeSource, WakeStudySpec};
+use crate::study::wake_study::{wake_tables, WakeCase, WakeControl, WakeSource, WakeStudySpec};
+use crate::wake::WakeError;
 
 /// Runs the wake study `spec` in `session` to its end.
 pub fn execute(
@@ -27,7 +30,10 @@ pub fn execute(
     session.mark_started()?;
     let run = || -> Result<StudyResults> {
         let source = source_results(session, spec, threads, observer)?;
-        let cases = simulate_cases(spec, &bird, source.as_ref(), observer)?;
+        let wingbeats = wingbeats(spec, source.as_ref())?;
+        let cases = wake_stage(session, spec, threads, observer, |control| {
+            simulate_cases(spec, &bird, wingbeats.as_deref(), control)
+        })?;
         store_cases(session, &cases)?;
         assemble(session, spec, &bird, source, &cases)
     };
@@ -66,7 +72,10 @@ fn source_results(
             histories::write_all(session, &r)?;
             Ok(Some(r))
         }
-        Err(StudyError::Cancelled) => Err(JobError::WakeSourceCancelled),
+        Err(StudyError::Cancelled) => Err(JobError::Cancelled {
+            study: spec.name.clone(),
+            session: session.path().to_path_buf(),
+        }),
         Err(e) => Err(JobError::Study(e)),
     }
 }
@@ -87,31 +96,81 @@ fn solution_ids(spec: &WakeStudySpec, results: &StudyResults) -> Vec<String> {
     }
 }
 
-/// The free wake and field planes of every case.
-fn simulate_cases(
+/// Runs the wake stage `work` on `threads` workers with its progress (the
+/// steps of the case being simulated, stage `wake`) going to the session
+/// and to `observer`, a heartbeat every [`HEARTBEAT`] meanwhile (so a long
+/// wake is not taken for an interrupted one), and the cancel flag raised
+/// by signals. A cancelled wake is [`JobError::Cancelled`].
+fn wake_stage<R: Send>(
+    session: &Session,
     spec: &WakeStudySpec,
-    bird: &Bird,
-    source: Option<&StudyResults>,
+    threads: Option<usize>,
     observer: &dyn Observer,
-) -> Result<Vec<WakeCase>> {
-    let progress = |step: usize, total: usize| observer.wake_step(&spec.name, step, total);
+    work: impl FnOnce(WakeControl) -> std::result::Result<R, WakeError> + Send,
+) -> Result<R> {
+    let writer = Arc::new(session.progress_writer(0, "wake"));
+    let _ = writer.flush();
+    let heartbeat = writer.start_heartbeat(HEARTBEAT);
+    let progress = |step: usize, total: usize| {
+        let _ = writer.set_total(total as u64);
+        let _ = writer.set_done(step as u64);
+        observer.wake_step(&spec.name, step, total);
+    };
+    let control = WakeControl {
+        progress: &progress,
+        cancel: &CANCEL,
+    };
+    let outcome = in_pool(threads, || work(control))?;
+    heartbeat.stop();
+    let _ = writer.flush();
+    outcome.map_err(|e| match e {
+        WakeError::Cancelled => JobError::Cancelled {
+            study: spec.name.clone(),
+            session: session.path().to_path_buf(),
+        },
+        e => JobError::Wake(e),
+    })
+}
+
+/// The wingbeats of the solutions to simulate (`None`: the study's own
+/// glide or kinematics), checked before the wake stage starts.
+fn wingbeats(
+    spec: &WakeStudySpec,
+    source: Option<&StudyResults>,
+) -> Result<Option<Vec<(String, Kinematics, FlightCondition)>>> {
     let Some(results) = source else {
-        return spec.direct_cases(bird, &progress).map_err(JobError::Wake);
+        return Ok(None);
     };
     let ids = solution_ids(spec, results);
     if ids.is_empty() {
         return Err(JobError::NoWakeSolution);
     }
-    let mut cases = Vec::new();
-    for id in ids {
-        let s = results
-            .solution(&id)
-            .ok_or_else(|| JobError::UnknownSolution { id: id.clone() })?;
-        let (k, c) = replay::kinematics_of(s, results);
-        let case = spec.case(id.clone(), bird, &k, &c, &spec.settings, &progress);
-        cases.push(case.map_err(JobError::Wake)?);
-    }
-    Ok(cases)
+    ids.into_iter()
+        .map(|id| {
+            let s = results
+                .solution(&id)
+                .ok_or_else(|| JobError::UnknownSolution { id: id.clone() })?;
+            let (k, c) = replay::kinematics_of(s, results);
+            Ok((id, k, c))
+        })
+        .collect::<Result<Vec<_>>>()
+        .map(Some)
+}
+
+/// The free wake and field planes of every case.
+fn simulate_cases(
+    spec: &WakeStudySpec,
+    bird: &Bird,
+    wingbeats: Option<&[(String, Kinematics, FlightCondition)]>,
+    control: WakeControl,
+) -> std::result::Result<Vec<WakeCase>, WakeError> {
+    let Some(wingbeats) = wingbeats else {
+        return spec.direct_cases(bird, control);
+    };
+    wingbeats
+        .iter()
+        .map(|(id, k, c)| spec.case(id.clone(), bird, k, c, &spec.settings, control))
+        .collect()
 }
 
 /// Stores every case's markers and field planes.

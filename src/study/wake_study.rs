@@ -3,6 +3,8 @@
 //! glide at a stated c_l, explicit kinematics), the wake settings, and the
 //! field planes to reconstruct.
 
+use std::sync::atomic::AtomicBool;
+
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
@@ -12,7 +14,7 @@ use super::results::{Solution, StudyResults, Table};
 use crate::model::named::UnknownName;
 use crate::model::{Bird, FlightCondition, Kinematics};
 use crate::wake::field::{FieldGrid, FieldPlane};
-use crate::wake::{glide_case, simulate, Wake, WakeError, WakeSettings};
+use crate::wake::{glide_case, simulate_until, Wake, WakeError, WakeSettings};
 
 /// Where a wake study's wingbeats come from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -71,6 +73,16 @@ pub struct WakeStudySpec {
     /// The solution of `from_session` (`--solution`; default its best).
     #[serde(default)]
     pub from_solution: Option<String>,
+}
+
+/// What a running wake case reports to and takes from its caller.
+#[derive(Clone, Copy)]
+pub struct WakeControl<'a> {
+    /// `(step, total)` after every time step of the march.
+    pub progress: &'a (dyn Fn(usize, usize) + Sync),
+    /// Raised to stop: the case returns [`WakeError::Cancelled`] within one
+    /// block of induced velocities (see [`crate::wake::simulate_until`]).
+    pub cancel: &'a AtomicBool,
 }
 
 /// One simulated case.
@@ -203,11 +215,12 @@ impl WakeStudySpec {
         kinematics: &Kinematics,
         condition: &FlightCondition,
         settings: &WakeSettings,
-        progress: &dyn Fn(usize, usize),
+        control: WakeControl,
     ) -> Result<WakeCase, WakeError> {
-        let wake = simulate(bird, kinematics, condition, settings, progress)?;
+        let (progress, cancel) = (control.progress, control.cancel);
+        let wake = simulate_until(bird, kinematics, condition, settings, progress, cancel)?;
         let phases = settings.snapshot_phases.clone();
-        let fields = wake.field_planes(&phases, &self.planes_x_m, &self.plane())?;
+        let fields = wake.field_planes_until(&phases, &self.planes_x_m, &self.plane(), cancel)?;
         Ok(WakeCase {
             label,
             wake,
@@ -220,7 +233,7 @@ impl WakeStudySpec {
     pub fn direct_cases(
         &self,
         bird: &Bird,
-        progress: &dyn Fn(usize, usize),
+        control: WakeControl,
     ) -> Result<Vec<WakeCase>, WakeError> {
         let mut cases = Vec::new();
         match &self.source {
@@ -233,7 +246,7 @@ impl WakeStudySpec {
                         &g.kinematics,
                         &g.condition,
                         &self.settings,
-                        progress,
+                        control,
                     )?);
                 }
             }
@@ -249,7 +262,7 @@ impl WakeStudySpec {
                         kinematics,
                         &condition,
                         &self.settings,
-                        progress,
+                        control,
                     )?);
                 }
                 for (key, values) in &self.convergence {
@@ -266,7 +279,7 @@ impl WakeStudySpec {
                             kinematics,
                             &condition,
                             &s,
-                            progress,
+                            control,
                         )?);
                     }
                 }

@@ -49,6 +49,8 @@
 //! A pair costs about 30 flops plus one square root and one division (point
 //! kernels) or three square roots and one division (segment kernel).
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -226,17 +228,44 @@ pub fn induced_velocities(sources: &Sources, targets: &[Point]) -> Vec<Point> {
 
 /// As [`induced_velocities`], writing into `out` (same length as `targets`).
 pub fn induced_velocities_into(sources: &Sources, targets: &[Point], out: &mut [Point]) {
+    let never = AtomicBool::new(false);
+    // Never cancelled, so it always completes.
+    let _ = induced_velocities_until(sources, targets, out, &never);
+}
+
+/// As [`induced_velocities_into`], but every block of [`LANES`] targets
+/// first looks at `cancel`: once it is raised the remaining blocks are
+/// skipped and the call returns [`Cancelled`] (`out` is then incomplete).
+/// One relaxed load per block, so a step of a large wake stops within
+/// microseconds of the flag.
+pub fn induced_velocities_until(
+    sources: &Sources,
+    targets: &[Point],
+    out: &mut [Point],
+    cancel: &AtomicBool,
+) -> Result<(), Cancelled> {
     assert_eq!(targets.len(), out.len(), "one output per target");
     out.par_chunks_mut(LANES)
         .zip(targets.par_chunks(LANES))
         .with_min_len(2)
         .for_each(|(o, t)| {
+            if cancel.load(Ordering::Relaxed) {
+                return;
+            }
             let mut lanes = [t[t.len() - 1]; LANES];
             lanes[..t.len()].copy_from_slice(t);
             let v = block(sources, &lanes);
             o.copy_from_slice(&v[..t.len()]);
         });
+    if cancel.load(Ordering::Relaxed) {
+        return Err(Cancelled);
+    }
+    Ok(())
 }
+
+/// A computation stopped because its cancel flag was raised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Cancelled;
 
 fn block(sources: &Sources, targets: &[Point; LANES]) -> [Point; LANES] {
     #[cfg(target_arch = "x86_64")]

@@ -19,7 +19,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::biot_savart::{induced_velocities, CoreModel};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use super::biot_savart::{induced_velocities, induced_velocities_until, CoreModel};
 use super::{VortexView, WakeError};
 use crate::model::geometry::Point;
 
@@ -151,6 +153,18 @@ pub fn plane_field(
     time_s: f64,
     phase: f64,
 ) -> Result<FieldGrid, WakeError> {
+    plane_field_until(view, core, plane, (time_s, phase), &AtomicBool::new(false))
+}
+
+/// As [`plane_field`], stopping with [`WakeError::Cancelled`] once `cancel`
+/// is raised (looked at before every block of grid nodes).
+fn plane_field_until(
+    view: VortexView<'_>,
+    core: &CoreModel,
+    plane: &FieldPlane,
+    (time_s, phase): (f64, f64),
+    cancel: &AtomicBool,
+) -> Result<FieldGrid, WakeError> {
     plane.validate()?;
     let (ny, nz) = (plane.ny, plane.nz);
     let (dy, dz) = plane.spacing_m();
@@ -172,7 +186,8 @@ pub fn plane_field(
             ]);
         }
     }
-    let v = velocity_at_points(view, core, &targets);
+    let mut v = vec![[0.0; 3]; targets.len()];
+    induced_velocities_until(&view.sources(*core), &targets, &mut v, cancel)?;
     let at = |iy: usize, iz: usize| v[iz * py + iy];
     let mut velocity_ms = Vec::with_capacity(ny * nz);
     let mut vorticity = Vec::with_capacity(ny * nz);
@@ -198,12 +213,13 @@ pub fn plane_field(
 impl super::Wake {
     /// Field on `plane` from the wake at the end of the run.
     pub fn field_at_end(&self, plane: &FieldPlane) -> Result<FieldGrid, WakeError> {
-        let phase = if self.settings.period_s > 0.0 {
-            (self.time_s / self.settings.period_s).rem_euclid(1.0)
-        } else {
-            0.0
-        };
-        plane_field(self.view(), &self.core(), plane, self.time_s, phase)
+        plane_field(
+            self.view(),
+            &self.core(),
+            plane,
+            self.time_s,
+            self.end_phase(),
+        )
     }
 
     /// Fields on planes at every `x_m` (body axes) with the window of
@@ -215,20 +231,46 @@ impl super::Wake {
         x_m: &[f64],
         template: &FieldPlane,
     ) -> Result<Vec<FieldGrid>, WakeError> {
+        self.field_planes_until(phases, x_m, template, &AtomicBool::new(false))
+    }
+
+    /// As [`Wake::field_planes`](super::Wake::field_planes), stopping with
+    /// [`WakeError::Cancelled`] once `cancel` is raised (looked at before
+    /// every plane and every block of its nodes).
+    pub fn field_planes_until(
+        &self,
+        phases: &[f64],
+        x_m: &[f64],
+        template: &FieldPlane,
+        cancel: &AtomicBool,
+    ) -> Result<Vec<FieldGrid>, WakeError> {
         let mut out = Vec::with_capacity(phases.len() * x_m.len());
         for &phase in phases {
             for &x in x_m {
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(WakeError::Cancelled);
+                }
                 let plane = FieldPlane {
                     x_m: x,
                     ..*template
                 };
-                out.push(match self.field_at_phase(phase, &plane) {
-                    Some(f) => f?,
-                    None => self.field_at_end(&plane)?,
-                });
+                let (view, at) = match self.snapshot_near(phase) {
+                    Some(s) => (s.view(), (s.time_s, s.phase)),
+                    None => (self.view(), (self.time_s, self.end_phase())),
+                };
+                out.push(plane_field_until(view, &self.core(), &plane, at, cancel)?);
             }
         }
         Ok(out)
+    }
+
+    /// The wingbeat phase at the end of the run (0 for a glide).
+    fn end_phase(&self) -> f64 {
+        if self.settings.period_s > 0.0 {
+            (self.time_s / self.settings.period_s).rem_euclid(1.0)
+        } else {
+            0.0
+        }
     }
 
     /// Field on `plane` from the snapshot nearest `phase` of the last beat

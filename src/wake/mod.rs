@@ -78,7 +78,7 @@ pub use elements::{Marker, ShedElement, VortexView, WakeSnapshot, Wing};
 pub use field::{FieldGrid, FieldPlane};
 pub use settings::{GlideTiming, ReleaseLine, ResolvedSettings, ShedVorticity, WakeSettings};
 pub use shedding::CirculationSpeed;
-pub use simulate::simulate;
+pub use simulate::{simulate, simulate_until};
 
 use settings::setting;
 
@@ -209,6 +209,16 @@ pub enum WakeError {
         /// What went wrong.
         reason: BlowUpReason,
     },
+    /// The cancel flag was raised (a signal): the march or the field planes
+    /// stopped where they were; nothing is returned.
+    #[error("cancelled")]
+    Cancelled,
+}
+
+impl From<biot_savart::Cancelled> for WakeError {
+    fn from(_: biot_savart::Cancelled) -> Self {
+        WakeError::Cancelled
+    }
 }
 
 impl WakeError {
@@ -216,7 +226,7 @@ impl WakeError {
     /// flight condition outside the model's range), false when the
     /// simulation itself failed (it blew up).
     pub fn is_bad_input(&self) -> bool {
-        !matches!(self, WakeError::BlowUp { .. })
+        !matches!(self, WakeError::BlowUp { .. } | WakeError::Cancelled)
     }
 }
 

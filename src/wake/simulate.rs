@@ -3,6 +3,8 @@
 //! per step release, induce and advect ([`March::step`]), then collect the
 //! wake ([`March::finish`]).
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use super::advect::WakeState;
 use super::biot_savart::{self, CoreModel, Sources};
 use super::settings::{setting, ReleaseLine, ResolvedSettings, ShedVorticity, WakeSettings};
@@ -32,11 +34,30 @@ pub fn simulate(
     settings: &WakeSettings,
     progress: &dyn Fn(usize, usize),
 ) -> Result<Wake, WakeError> {
+    let never = AtomicBool::new(false);
+    simulate_until(bird, kinematics, condition, settings, progress, &never)
+}
+
+/// As [`simulate`], stopping with [`WakeError::Cancelled`] once `cancel` is
+/// raised: it is looked at before every step and, inside a step, before
+/// every block of induced velocities, so even a step of a wake of 10⁵
+/// markers stops within microseconds.
+pub fn simulate_until(
+    bird: &Bird,
+    kinematics: &Kinematics,
+    condition: &FlightCondition,
+    settings: &WakeSettings,
+    progress: &dyn Fn(usize, usize),
+    cancel: &AtomicBool,
+) -> Result<Wake, WakeError> {
     let setup = Setup::new(bird, kinematics, condition, settings)?;
     let mut march = March::new(&setup);
     let steps = setup.clock.steps;
     for n in 0..steps {
-        march.step(&setup, n)?;
+        if cancel.load(Ordering::Relaxed) {
+            return Err(WakeError::Cancelled);
+        }
+        march.step(&setup, n, cancel)?;
         progress(n + 1, steps);
     }
     march.finish(&setup)
@@ -321,7 +342,7 @@ impl March {
     /// Step `n`: the RMS geometry of a finished beat, release (eq 73,
     /// Fig 26), a snapshot if one is due, the induced velocities (eqs
     /// 74–75), the blow-up check and the Euler advection (eq 76).
-    fn step(&mut self, setup: &Setup, n: usize) -> Result<(), WakeError> {
+    fn step(&mut self, setup: &Setup, n: usize, cancel: &AtomicBool) -> Result<(), WakeError> {
         let clock = &setup.clock;
         let t = n as f64 * clock.dt;
         if clock.flapping && n > 0 && n % clock.n_t == 0 {
@@ -350,7 +371,7 @@ impl March {
                 });
             }
         }
-        self.induce();
+        self.induce(cancel)?;
         if let Some(r) = self.state.runaway(&self.velocities, setup.speed_limit) {
             return Err(WakeError::BlowUp {
                 step: n,
@@ -374,11 +395,17 @@ impl March {
     }
 
     /// The velocity every marker induces on every other (both wings).
-    fn induce(&mut self) {
+    fn induce(&mut self, cancel: &AtomicBool) -> Result<(), WakeError> {
         self.state
             .fill_sources(&self.positions, &self.alphas, &mut self.sources);
         self.velocities.resize(self.positions.len(), [0.0; 3]);
-        biot_savart::induced_velocities_into(&self.sources, &self.positions, &mut self.velocities);
+        biot_savart::induced_velocities_until(
+            &self.sources,
+            &self.positions,
+            &mut self.velocities,
+            cancel,
+        )?;
+        Ok(())
     }
 
     /// The RMS geometry of the markers released during beat `beat`, at `time_s`.

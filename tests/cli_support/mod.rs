@@ -13,9 +13,17 @@ pub fn home(suite: &str, name: &str) -> PathBuf {
     dir
 }
 
+/// The binary under test: this build's, or the one `$WINGBEAT_TEST_BIN`
+/// names (to check that a regression test fails on an older build).
+pub fn bin() -> PathBuf {
+    std::env::var_os("WINGBEAT_TEST_BIN")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_BIN_EXE_wingbeat")))
+}
+
 /// Run `wingbeat ARGS…` with `$WINGBEAT_HOME = home`.
 pub fn wingbeat<S: AsRef<std::ffi::OsStr>>(home: &Path, args: &[S]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wingbeat"))
+    Command::new(bin())
         .args(args)
         .env("WINGBEAT_HOME", home)
         .output()

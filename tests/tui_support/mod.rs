@@ -232,7 +232,11 @@ impl Home {
             spec.set(k, v).unwrap();
         }
         let bird = wingbeat::preset::bird::load(&spec.bird).unwrap();
-        let cases = spec.direct_cases(&bird, &|_, _| {}).unwrap();
+        let control = wingbeat::study::wake_study::WakeControl {
+            progress: &|_, _| {},
+            cancel: &std::sync::atomic::AtomicBool::new(false),
+        };
+        let cases = spec.direct_cases(&bird, control).unwrap();
         for (i, c) in cases.iter().enumerate() {
             let (wake, field) = (names::wake_case(i), names::field_case(i));
             self.write(id, &wake, &serde_json::to_value(&c.wake).unwrap());
