@@ -5,41 +5,47 @@
 
 use std::sync::Arc;
 
-use super::control::{in_pool, install_cancel_handlers, Observer, CANCEL, HEARTBEAT};
+use super::control::{install_cancel_handlers, thread_pool, Observer, CANCEL, HEARTBEAT};
 use super::error::{JobError, Result};
 use super::finish::{finished, placeholder_settings, stopped};
-use super::histories;
 use super::optimise::optimise;
+use super::record;
 use crate::model::{Bird, FlightCondition, Kinematics};
+use crate::preset::provenance::Inputs;
 use crate::session::{self, names, Session};
 use crate::study::replay;
 use crate::study::results::{StudyResults, RESULTS_SCHEMA_VERSION};
 use crate::study::run::StudyError;
-use crate::study::wake_study::{wake_tables, WakeCase, WakeControl, WakeSource, WakeStudySpec};
+use crate::study::wake_study::{wake_tables, WakeCase, WakeControl, WakeStudySpec};
 use crate::wake::WakeError;
 
-/// Runs the wake study `spec` in `session` to its end.
+/// Runs the wake study `spec` of `inputs` in `session` to its end, on
+/// `threads` workers.
 pub fn execute(
     session: &Session,
     spec: &WakeStudySpec,
+    inputs: &Inputs,
     threads: Option<usize>,
     observer: &dyn Observer,
 ) -> Result<StudyResults> {
     install_cancel_handlers();
-    let bird: Bird = crate::preset::bird::load(&spec.bird)?;
-    session.mark_started()?;
+    let bird: Bird = inputs
+        .bird(&spec.bird)
+        .map_err(|e| JobError::Study(e.into()))?;
+    let pool = thread_pool(threads)?;
+    let record = record::started(session, inputs, threads)?;
     let run = || -> Result<StudyResults> {
-        let source = source_results(session, spec, threads, observer)?;
+        let source = source_results(session, spec, inputs, threads, observer)?;
         let wingbeats = wingbeats(spec, source.as_ref())?;
-        let cases = wake_stage(session, spec, threads, observer, |control| {
+        let cases = wake_stage(session, spec, &pool, observer, |control| {
             simulate_cases(spec, &bird, wingbeats.as_deref(), control)
         })?;
         store_cases(session, &cases)?;
         assemble(session, spec, &bird, source, &cases)
     };
     match run() {
-        Ok(results) => {
-            finished(session, &results, None)?;
+        Ok(mut results) => {
+            finished(session, &mut results, &record, None)?;
             Ok(results)
         }
         Err(e) => Err(stopped(session, e)),
@@ -47,11 +53,12 @@ pub fn execute(
 }
 
 /// The optimisation results the wake needs: another session's (`--from`),
-/// or those of the optimisation run here; `None` for a wingbeat given
-/// directly (glide, kinematics).
+/// or those of the optimisation run here (the recorded source study);
+/// `None` for a wingbeat given directly (glide, kinematics).
 fn source_results(
     session: &Session,
     spec: &WakeStudySpec,
+    inputs: &Inputs,
     threads: Option<usize>,
     observer: &dyn Observer,
 ) -> Result<Option<StudyResults>> {
@@ -63,15 +70,11 @@ fn source_results(
             .map_err(|_| JobError::FromWithoutResults { from: from.clone() })?;
         return Ok(Some(results));
     }
-    let WakeSource::Optimise { study, sets } = &spec.source else {
+    let Some(opt) = inputs.wake_source() else {
         return Ok(None);
     };
-    let (opt, _) = crate::preset::study::build(study, None, sets)?;
-    match optimise(session, &opt, threads, observer)? {
-        Ok(r) => {
-            histories::write_all(session, &r)?;
-            Ok(Some(r))
-        }
+    match optimise(session, opt, inputs, threads, observer)? {
+        Ok(r) => Ok(Some(r)),
         Err(StudyError::Cancelled) => Err(JobError::Cancelled {
             study: spec.name.clone(),
             session: session.path().to_path_buf(),
@@ -96,7 +99,7 @@ fn solution_ids(spec: &WakeStudySpec, results: &StudyResults) -> Vec<String> {
     }
 }
 
-/// Runs the wake stage `work` on `threads` workers with its progress (the
+/// Runs the wake stage `work` in `pool` with its progress (the
 /// steps of the case being simulated, stage `wake`) going to the session
 /// and to `observer`, a heartbeat every [`HEARTBEAT`] meanwhile (so a long
 /// wake is not taken for an interrupted one), and the cancel flag raised
@@ -104,7 +107,7 @@ fn solution_ids(spec: &WakeStudySpec, results: &StudyResults) -> Vec<String> {
 fn wake_stage<R: Send>(
     session: &Session,
     spec: &WakeStudySpec,
-    threads: Option<usize>,
+    pool: &rayon::ThreadPool,
     observer: &dyn Observer,
     work: impl FnOnce(WakeControl) -> std::result::Result<R, WakeError> + Send,
 ) -> Result<R> {
@@ -120,7 +123,7 @@ fn wake_stage<R: Send>(
         progress: &progress,
         cancel: &CANCEL,
     };
-    let outcome = in_pool(threads, || work(control))?;
+    let outcome = pool.install(|| work(control));
     heartbeat.stop();
     let _ = writer.flush();
     outcome.map_err(|e| match e {
@@ -215,6 +218,7 @@ fn assemble(
             tables: Vec::new(),
             wake: None,
             summary: serde_json::Value::Null,
+            provenance: None,
         },
     };
     results.wake = Some(spec.clone());
