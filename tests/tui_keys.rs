@@ -559,3 +559,43 @@ fn a_scan_opens_on_its_tables_and_j_t_scroll_and_switch() {
     assert_eq!(app.results[0].table, 0, "one table: t wraps to it");
     assert_eq!(app.results[0].table_row, 0, "a new table starts at its top");
 }
+
+#[test]
+fn a_stray_enter_deleted_a_session() {
+    let home = Home::with_fixtures();
+    let mut app = home.app();
+    app.tab = Tab::Sessions;
+    type_str(&mut app, "/baseline\n");
+    assert_eq!(app.sessions.selected().unwrap().id(), FINISHED);
+    press(&mut app, KeyCode::Char('d'));
+    assert!(matches!(
+        app.overlay,
+        Some(Overlay::Confirm(Confirm::Delete { .. }))
+    ));
+    press(&mut app, KeyCode::Enter);
+    assert!(
+        home.session_dir(FINISHED).exists(),
+        "Enter is no answer to the deletion question"
+    );
+    assert!(matches!(
+        app.overlay,
+        Some(Overlay::Confirm(Confirm::Delete { .. }))
+    ));
+    press(&mut app, KeyCode::Char('y'));
+    assert!(!home.session_dir(FINISHED).exists());
+}
+
+#[test]
+fn a_narrow_sessions_table_dropped_the_name_column() {
+    let home = Home::with_fixtures();
+    let mut app = home.app();
+    app.tab = Tab::Sessions;
+    let screen = render(&app, 60, 16, &home);
+    assert!(screen.contains("name"), "{screen}");
+    let name = app.sessions.items[app.sessions.list.visible()[2]].display_name();
+    let shown: String = name.chars().take(10).collect();
+    assert!(
+        screen.contains(&shown),
+        "rows must show their names:\n{screen}"
+    );
+}

@@ -59,7 +59,8 @@ fn session_code(e: &SessionError) -> i32 {
         | SessionError::Ambiguous { .. }
         | SessionError::AlreadyExists { .. }
         | SessionError::InvalidName { .. }
-        | SessionError::NotASession { .. } => BAD_INPUT,
+        | SessionError::NotASession { .. }
+        | SessionError::Busy { .. } => BAD_INPUT,
         _ => FAILURE,
     }
 }
@@ -119,6 +120,7 @@ fn job_code(e: &JobError) -> i32 {
         | JobError::OutOfRange { .. }
         | JobError::ResumeNeedsSession
         | JobError::ResumeTakesSettings
+        | JobError::ResumeOtherStudy { .. }
         | JobError::ResumePartialMerge { .. }
         | JobError::StillRunning { .. }
         | JobError::Shard(_)

@@ -6,7 +6,7 @@ use serde::Serialize;
 use std::path::PathBuf;
 
 use super::error::{CliError, CliResult};
-use super::output::{fixed, print_document, write_file_atomic};
+use super::output::{compact, fixed, print_document, write_file_atomic};
 use crate::model::geometry::{PathFrame, WingGeometry};
 use crate::model::named::UnknownName;
 use crate::model::{
@@ -256,15 +256,15 @@ fn table(args: &EvalArgs, bird: &str, variant: Variant, e: &Evaluation) -> Strin
         ),
         format!(
             "  V = {} m/s  f = {} Hz  Φ = {}°  Θ = {}°  γ = {}°  E = {}  T_d = {}  a = {} m/s²  β = {}°",
-            args.speed,
-            args.frequency,
-            args.elevation,
-            args.pronation,
-            args.stroke_plane,
-            args.extension,
-            args.downstroke_ratio,
-            args.acceleration,
-            args.descent
+            compact(args.speed),
+            compact(args.frequency),
+            compact(args.elevation),
+            compact(args.pronation),
+            compact(args.stroke_plane),
+            compact(args.extension),
+            compact(args.downstroke_ratio),
+            compact(args.acceleration),
+            compact(args.descent)
         ),
         String::new(),
     ];
@@ -286,7 +286,11 @@ fn balance_lines(e: &Evaluation) -> [String; 3] {
             label,
             fixed(model, 4),
             fixed(required, 4),
-            format!("{residual:+.4}"),
+            if residual.abs() >= 1e9 {
+                format!("{residual:+.4e}")
+            } else {
+                format!("{residual:+.4}")
+            },
         )
     };
     [

@@ -95,13 +95,16 @@ fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliR
 pub fn run(args: &ExportArgs) -> CliResult {
     let root = session::sessions_root()?;
     let s = Session::open(&root, &args.session).map_err(CliError::NamedSession)?;
-    let results: StudyResults = s.read_result(names::RESULTS).map_err(|_| {
-        CliError::BadInput(format!(
-            "session {} has no results yet (status: see `wingbeat show {}`)",
-            s.id(),
-            s.id()
-        ))
-    })?;
+    let results: StudyResults = s
+        .read_result_opt(names::RESULTS)
+        .map_err(|e| CliError::Failure(e.to_string()))?
+        .ok_or_else(|| {
+            CliError::BadInput(format!(
+                "session {} has no results yet (status: see `wingbeat show {}`)",
+                s.id(),
+                s.id()
+            ))
+        })?;
     if args.what == What::Tables {
         return export_tables(&s, &results, args);
     }

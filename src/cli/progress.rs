@@ -126,4 +126,8 @@ impl crate::job::Observer for StderrObserver {
     fn note(&self, text: &str) {
         eprintln!("{text}");
     }
+
+    fn warning(&self, text: &str) {
+        eprintln!("warning: {text}");
+    }
 }

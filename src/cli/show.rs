@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::time::SystemTime;
 
 use super::error::CliResult;
-use super::output::{fixed, print_document};
+use super::output::{fixed, print_document, terminal_safe};
 use crate::preset::provenance::Provenance;
 use crate::session::{
     self, names, Manifest, Progress, Session, SessionSummary, SkippedSession, Status,
@@ -55,7 +55,7 @@ pub struct ShowDocument {
 
 /// Run `wingbeat sessions`.
 pub fn sessions(json_output: bool) -> CliResult {
-    let root = session::sessions_root()?;
+    let root = session::sessions_root_to_read()?;
     let listing = session::list_sessions(&root)?;
     if json_output {
         return print_document(&SessionsDocument {
@@ -81,7 +81,7 @@ pub fn sessions(json_output: bool) -> CliResult {
                 .as_ref()
                 .map(|p| format!("{}/{}", p.units_done, p.units_total))
                 .unwrap_or_default();
-            println!(
+            let row = format!(
                 "{:<40} {:<20} {:<14} {:<12} {:>10}  {}",
                 s.id,
                 s.study,
@@ -90,10 +90,12 @@ pub fn sessions(json_output: bool) -> CliResult {
                 progress,
                 s.created
             );
+            println!("{}", terminal_safe(&row));
         }
     }
     for s in &listing.skipped {
-        eprintln!("skipped {}: {}", s.path.display(), s.reason);
+        let line = format!("skipped {}: {}", s.path.display(), s.reason);
+        eprintln!("{}", terminal_safe(&line));
     }
     Ok(())
 }
@@ -162,14 +164,23 @@ fn about(
     lines
 }
 
+/// A session file that may be absent; one that cannot be read is named
+/// on stderr and shown as absent, so `show` says what it can.
+fn readable<T>(file: Result<Option<T>, session::SessionError>) -> Option<T> {
+    file.unwrap_or_else(|e| {
+        eprintln!("warning: {}", terminal_safe(&e.to_string()));
+        None
+    })
+}
+
 /// Run `wingbeat show SESSION`.
 pub fn show(which: &str, json_output: bool) -> CliResult {
-    let root = session::sessions_root()?;
+    let root = session::sessions_root_to_read()?;
     let session = Session::open(&root, which)?;
     let manifest = session.manifest()?;
-    let progress = session.progress()?;
+    let progress = readable(session.progress());
     let status = session.effective_status(SystemTime::now())?;
-    let results: Option<StudyResults> = session.read_result(names::RESULTS).ok();
+    let results: Option<StudyResults> = readable(session.read_result_opt(names::RESULTS));
     let record = results
         .as_ref()
         .and_then(Provenance::of_results)
@@ -188,16 +199,16 @@ pub fn show(which: &str, json_output: bool) -> CliResult {
         });
     }
     for line in about(&session, &manifest, status, progress.as_ref()) {
-        println!("{line}");
+        println!("{}", terminal_safe(&line));
     }
     if let Some(record) = &record {
         for line in super::record::inputs_block(record) {
-            println!("{line}");
+            println!("{}", terminal_safe(&line));
         }
     }
     if let Some(r) = &results {
         println!();
-        print!("{}", results_table(r));
+        print!("{}", terminal_safe(&results_table(r)));
     }
     Ok(())
 }

@@ -3,12 +3,16 @@
 //! to an [`Observer`] (the command line's progress bar), and the session's
 //! checkpoints.
 
+use std::collections::BTreeSet;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
+use serde::{Deserialize, Serialize};
+
 use super::error::{JobError, Result};
-use crate::session::Session;
+use crate::preset::provenance::Inputs;
+use crate::session::{Session, PROGRAM_VERSION};
 use crate::study::run::{CheckpointError, Checkpoints, ProgressUpdate, RunControl, UnitRecord};
 
 /// How often a running job refreshes its heartbeat in `progress.json`
@@ -54,6 +58,9 @@ pub trait Observer: Sync {
     fn wake_step(&self, _study: &str, _step: usize, _total: usize) {}
     /// A note for the user (what a merge is doing).
     fn note(&self, _text: &str) {}
+    /// Something the user should know that does not stop the job (a
+    /// checkpoint that does not match its session, recomputed).
+    fn warning(&self, _text: &str) {}
 }
 
 /// An observer that shows nothing.
@@ -61,15 +68,92 @@ pub struct Unobserved;
 
 impl Observer for Unobserved {}
 
-/// Session-backed checkpoints.
-struct SessionCheckpoints<'a>(&'a Session);
+/// A unit's checkpoint as stored: what it belongs to, then its record. A
+/// checkpoint is only used when all three match the session's run
+/// (docs/formats.md#checkpoints); otherwise the unit is recomputed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Checkpoint {
+    /// The unit's key (`p003-c0012`): the file's own name.
+    pub unit: String,
+    /// SHA-256 of the run's recorded inputs (study, birds, every `--set`,
+    /// numerics): see [`inputs_identity`].
+    pub inputs_sha256: String,
+    /// The program version that computed it.
+    pub program_version: String,
+    /// The finished runs of the unit.
+    pub record: UnitRecord,
+}
+
+/// What ties a checkpoint to the run of `inputs`: the SHA-256 of their JSON
+/// as the manifest records it (read back once, so a fresh run and its
+/// resume from the record hash the same text).
+pub fn inputs_identity(inputs: &Inputs) -> String {
+    let recorded = serde_json::to_value(inputs)
+        .ok()
+        .and_then(|v| serde_json::from_value::<Inputs>(v).ok());
+    let json = serde_json::to_vec(recorded.as_ref().unwrap_or(inputs)).unwrap_or_default();
+    crate::preset::source::sha256_hex(&json)
+}
+
+impl Checkpoint {
+    /// Why this checkpoint does not belong to unit `key` of the run whose
+    /// inputs have `identity`; `None` when it does.
+    pub fn mismatch(&self, key: &str, identity: &str) -> Option<String> {
+        if self.unit != key {
+            Some(format!("it is the checkpoint of unit {}", self.unit))
+        } else if self.inputs_sha256 != identity {
+            Some("it was computed for other inputs (study, birds or settings)".into())
+        } else if self.program_version != PROGRAM_VERSION {
+            Some(format!(
+                "it was computed by wingbeat {}, this is {PROGRAM_VERSION}",
+                self.program_version
+            ))
+        } else {
+            None
+        }
+    }
+}
+
+/// Session-backed checkpoints of the run whose inputs have `identity`.
+struct SessionCheckpoints<'a> {
+    session: &'a Session,
+    identity: String,
+    observer: &'a dyn Observer,
+    /// Units already warned about (a unit is looked up more than once).
+    warned: Mutex<BTreeSet<String>>,
+}
 
 impl Checkpoints for SessionCheckpoints<'_> {
     fn load(&self, key: &str) -> Option<UnitRecord> {
-        self.0.read_checkpoint(key).ok().flatten()
+        let why = match self.session.read_checkpoint::<Checkpoint>(key) {
+            Ok(None) => return None,
+            Ok(Some(c)) => match c.mismatch(key, &self.identity) {
+                None => return Some(c.record),
+                Some(why) => why,
+            },
+            Err(e) => e.to_string(),
+        };
+        if self
+            .warned
+            .lock()
+            .expect("warned lock")
+            .insert(key.to_string())
+        {
+            self.observer.warning(&format!(
+                "checkpoint {key} of session {} is not this run's ({why}); computing the unit again",
+                self.session.id()
+            ));
+        }
+        None
     }
     fn save(&self, key: &str, record: &UnitRecord) -> std::result::Result<(), CheckpointError> {
-        Ok(self.0.write_checkpoint(key, record)?)
+        let checkpoint = Checkpoint {
+            unit: key.to_string(),
+            inputs_sha256: self.identity.clone(),
+            program_version: PROGRAM_VERSION.to_string(),
+            record: record.clone(),
+        };
+        Ok(self.session.write_checkpoint(key, &checkpoint)?)
     }
 }
 
@@ -78,6 +162,7 @@ impl Checkpoints for SessionCheckpoints<'_> {
 /// to `observer`, and whose checkpoints are the session's.
 pub fn with_run_control<R: Send>(
     session: &Session,
+    inputs: &Inputs,
     label: &str,
     threads: Option<usize>,
     observer: &dyn Observer,
@@ -100,7 +185,12 @@ pub fn with_run_control<R: Send>(
     let control = RunControl {
         cancel: &CANCEL,
         progress: &report,
-        checkpoints: &SessionCheckpoints(session),
+        checkpoints: &SessionCheckpoints {
+            session,
+            identity: inputs_identity(inputs),
+            observer,
+            warned: Mutex::default(),
+        },
     };
     let pool = thread_pool(threads)?;
     let outcome = pool.install(|| work(&control));

@@ -58,6 +58,19 @@ pub enum JobError {
         /// Its missing units.
         missing: usize,
     },
+    /// `--resume` of a session with another study than the one it records.
+    #[error(
+        "--resume: session {session} holds the study `{recorded}`, not `{asked}`; \
+         resume it as `wingbeat run {recorded} --resume --session {session}`"
+    )]
+    ResumeOtherStudy {
+        /// The session id.
+        session: String,
+        /// The study it records.
+        recorded: String,
+        /// The study asked for.
+        asked: String,
+    },
     /// `--resume` of a session whose worker still runs.
     #[error("session {session} is still running (pid {pid}); cancel it before resuming")]
     StillRunning {

@@ -7,22 +7,33 @@ use super::error::{JobError, Result};
 use crate::preset::provenance::Provenance;
 use crate::session::{names, Session, Status};
 use crate::study::results::StudyResults;
-use crate::study::run::StudyError;
+use crate::study::run::{BirdResolver, StudyError};
 use crate::study::spec::StudySpec;
 
 /// Ends the run's provenance `record` now, writes the results document
-/// with it, then marks the session finished.
+/// with it, then — for a study with solutions, whose birds `histories`
+/// resolves — the time histories of every solution, and only then marks
+/// the session finished. The results go first so that a full disk loses
+/// none of them; any failure marks the session `failed` with the reason
+/// (`--resume` finishes it from the checkpoints once there is room).
 pub fn finished(
     session: &Session,
     results: &mut StudyResults,
     record: &Provenance,
     message: Option<String>,
+    histories: Option<BirdResolver>,
 ) -> Result<()> {
-    let record = super::record::ended(session, record)?;
-    results.provenance = Some(record.to_value());
-    session.write_result(names::RESULTS, results)?;
-    session.mark_ended(Status::Finished, message)?;
-    Ok(())
+    let finish = || -> Result<()> {
+        let record = super::record::ended(session, record)?;
+        results.provenance = Some(record.to_value());
+        session.write_result(names::RESULTS, results)?;
+        if let Some(resolve) = histories {
+            super::histories::write_all(session, results, resolve)?;
+        }
+        session.mark_ended(Status::Finished, message)?;
+        Ok(())
+    };
+    finish().map_err(|e| stopped(session, e))
 }
 
 /// Records why an optimisation stopped early (cancelled or failed) and

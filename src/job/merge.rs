@@ -20,16 +20,17 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-use super::control::{check_threads, install_cancel_handlers, with_run_control, Observer};
+use super::control::{
+    check_threads, install_cancel_handlers, with_run_control, Checkpoint, Observer,
+};
 pub use super::error::MergeError;
 use super::error::{JobError, Result};
 use super::finish::{finished, study_stopped};
-use super::histories;
 use super::record::{self, Origin};
 use crate::preset::provenance::{Inputs, Provenance};
 use crate::session::{self, names, Manifest, NewSession, Session, PROGRAM_VERSION};
 use crate::study::results::StudyResults;
-use crate::study::run::{run_study_in, Scope, UnitRecord};
+use crate::study::run::{run_study_in, Scope};
 use crate::study::shard::unit_owners;
 use crate::study::spec::StudySpec;
 use crate::study::AnyStudy;
@@ -185,7 +186,7 @@ fn collect_units(
                 return Err(MergeError::ForeignUnit { from, key }.into());
             }
             let bytes = s.session.read_checkpoint_bytes(&key)?.unwrap_or_default();
-            if serde_json::from_slice::<UnitRecord>(&bytes).is_err() {
+            if serde_json::from_slice::<Checkpoint>(&bytes).is_err() {
                 return Err(MergeError::Unreadable { from, key }.into());
             }
             match units.get(&key) {
@@ -309,16 +310,15 @@ fn refine(
         Scope::Only(&available)
     };
     let resolve = |bird: &str| inputs.bird(bird);
-    let outcome = with_run_control(out, &spec.name, threads, observer, |control| {
+    let outcome = with_run_control(out, inputs, &spec.name, threads, observer, |control| {
         run_study_in(spec, &resolve, control, scope)
     })?;
     let mut results = outcome.map_err(|e| study_stopped(out, &spec.name, e))?;
     results.session = out.id().to_string();
-    histories::write_all(out, &results, &resolve)?;
     let message = match missing {
         0 => format!("merged from {} search units", units.len()),
         n => format!("partial: {n} search units missing (see missing_units)"),
     };
-    finished(out, &mut results, &record, Some(message))?;
+    finished(out, &mut results, &record, Some(message), Some(&resolve))?;
     Ok(results)
 }

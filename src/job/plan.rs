@@ -164,6 +164,13 @@ impl RunRequest {
         if !self.sets.is_empty() || self.bird.is_some() || self.shard.is_some() {
             return Err(JobError::ResumeTakesSettings);
         }
+        if !self.worker && ![&manifest.study, &study.1.study].contains(&&self.study) {
+            return Err(JobError::ResumeOtherStudy {
+                session: session.id().to_string(),
+                recorded: manifest.study.clone(),
+                asked: self.study.clone(),
+            });
+        }
         if manifest.partial {
             return Err(JobError::ResumePartialMerge {
                 session: session.id().to_string(),
@@ -187,6 +194,8 @@ impl RunRequest {
     fn create(&self, root: &Path) -> Result<(Session, (AnyStudy, Inputs))> {
         let mut sets = self.sets.clone();
         if let Some(from) = &self.from {
+            // A bad --from or --solution is refused before a session exists.
+            check_from(root, from, self.solution.as_deref())?;
             sets.push(format!("from={from}"));
         }
         if let Some(id) = &self.solution {
@@ -216,6 +225,21 @@ impl RunRequest {
         }?;
         record::created(&session, &inputs, self.threads, Origin::default())?;
         Ok((session, (study, inputs)))
+    }
+}
+
+/// `--from` names a session with results, and `--solution` one of them.
+fn check_from(root: &Path, from: &str, solution: Option<&str>) -> Result<()> {
+    let other = Session::open(root, from).map_err(JobError::Named)?;
+    let results: Option<StudyResults> = other
+        .read_result_opt(session::names::RESULTS)
+        .map_err(|_| JobError::FromWithoutResults { from: from.into() })?;
+    let results = results.ok_or_else(|| JobError::FromWithoutResults { from: from.into() })?;
+    match solution {
+        Some(id) if results.solution(id).is_none() => {
+            Err(JobError::UnknownSolution { id: id.to_string() })
+        }
+        _ => Ok(()),
     }
 }
 
@@ -255,6 +279,19 @@ impl Plan {
                 )?));
             }
             Action::Run => {}
+        }
+        // The one worker of this session from here to the end of the job
+        // (a second `--resume` started at the same time is refused), and
+        // what dead writers left half-written is swept away.
+        let _worker = session.lock_worker()?;
+        session.sweep_temp_files()?;
+        if session.manifest()?.status == Status::Finished {
+            // Another worker finished it between our plan and our lock.
+            let shard = session.manifest()?.shard.is_some();
+            return Ok(Outcome::AlreadyFinished {
+                session: self.session,
+                shard,
+            });
         }
         if let Some(s) = session.manifest()?.shard {
             return Ok(Outcome::Shard(shard::execute(

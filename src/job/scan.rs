@@ -50,6 +50,6 @@ pub fn execute(
         wake: None,
         provenance: None,
     };
-    finished(session, &mut results, &record, None)?;
+    finished(session, &mut results, &record, None, None)?;
     Ok(results)
 }

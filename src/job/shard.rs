@@ -80,7 +80,7 @@ pub fn execute(
     let record = record::started(session, inputs, threads)?;
     let label = format!("{} shard {}/{}", spec.name, shard.index, shard.count);
     let resolve = |bird: &str| inputs.bird(bird);
-    let outcome = with_run_control(session, &label, threads, observer, |control| {
+    let outcome = with_run_control(session, inputs, &label, threads, observer, |control| {
         run_search(spec, &resolve, control, &keys)
     })?;
     let starts = outcome.map_err(|e| study_stopped(session, &spec.name, e))?;

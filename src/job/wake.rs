@@ -8,6 +8,7 @@ use std::sync::Arc;
 use super::control::{install_cancel_handlers, thread_pool, Observer, CANCEL, HEARTBEAT};
 use super::error::{JobError, Result};
 use super::finish::{finished, placeholder_settings, stopped};
+use super::histories;
 use super::optimise::optimise;
 use super::record;
 use crate::model::{Bird, FlightCondition, Kinematics};
@@ -45,7 +46,7 @@ pub fn execute(
     };
     match run() {
         Ok(mut results) => {
-            finished(session, &mut results, &record, None)?;
+            finished(session, &mut results, &record, None, None)?;
             Ok(results)
         }
         Err(e) => Err(stopped(session, e)),
@@ -74,7 +75,13 @@ fn source_results(
         return Ok(None);
     };
     match optimise(session, opt, inputs, threads, observer)? {
-        Ok(r) => Ok(Some(r)),
+        Ok(r) => {
+            // The wake's results come much later: the histories of the
+            // optimisation it flies are stored now.
+            let resolve = |bird: &str| inputs.bird(bird);
+            histories::write_all(session, &r, &resolve)?;
+            Ok(Some(r))
+        }
         Err(StudyError::Cancelled) => Err(JobError::Cancelled {
             study: spec.name.clone(),
             session: session.path().to_path_buf(),

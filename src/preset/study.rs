@@ -162,6 +162,11 @@ pub fn build(
     for o in &overrides {
         spec.set(&o.key, &o.value)?;
     }
+    let sets: Vec<(&str, &str)> = overrides
+        .iter()
+        .map(|o| (o.key.as_str(), o.value.as_str()))
+        .collect();
+    spec.check_contradictions(&sets)?;
     spec.validate()?;
     Ok((spec, overrides))
 }

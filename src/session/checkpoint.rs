@@ -34,6 +34,12 @@ impl Session {
         read_json(&self.result_path(name)?)
     }
 
+    /// Reads the result `name`; `Ok(None)` if it has not been written (yet),
+    /// an error naming the file when it cannot be read or parsed.
+    pub fn read_result_opt<T: DeserializeOwned>(&self, name: &str) -> Result<Option<T>> {
+        read_json_opt(&self.result_path(name)?)
+    }
+
     /// Path of the checkpoint for `unit_key` (e.g. `p003-c0012`).
     pub fn checkpoint_path(&self, unit_key: &str) -> Result<PathBuf> {
         check_name("checkpoint key", unit_key, &[])?;

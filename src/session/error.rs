@@ -128,6 +128,34 @@ pub enum SessionError {
         pid: u32,
     },
 
+    /// Another process holds the session's worker lock: its job runs there.
+    #[error(
+        "session {} is being worked on by {}; wait for it, or cancel it \
+         (wingbeat cancel) before starting another worker",
+        path.display(), holder_text(*.holder)
+    )]
+    Busy {
+        /// The session directory.
+        path: PathBuf,
+        /// The process id written into the lock file by its holder, if readable.
+        holder: Option<u32>,
+    },
+
+    /// The file system of the session cannot lock files (some Lustre or
+    /// NFS mounts without `flock`), so two workers could not be kept apart.
+    #[error(
+        "cannot lock {}: {error}; this file system does not support file locks \
+         (some Lustre and NFS mounts); set WINGBEAT_HOME or --session to a \
+         directory on a local or lock-capable file system",
+        path.display()
+    )]
+    NoLocks {
+        /// The lock file.
+        path: PathBuf,
+        /// The error `flock` gave.
+        error: io::Error,
+    },
+
     /// A checkpoint key, result name or session query is not acceptable.
     #[error("invalid {kind} `{name}`: {reason}")]
     InvalidName {
@@ -175,6 +203,13 @@ fn io_hint(error: &io::Error) -> &'static str {
             "; the file system is read-only; set WINGBEAT_HOME to a writable directory"
         }
         _ => "",
+    }
+}
+
+fn holder_text(holder: Option<u32>) -> String {
+    match holder {
+        Some(pid) => format!("another wingbeat process (pid {pid})"),
+        None => "another wingbeat process".to_owned(),
     }
 }
 

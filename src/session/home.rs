@@ -41,6 +41,12 @@ pub fn sessions_root() -> Result<PathBuf> {
     sessions_root_under(&data_home()?)
 }
 
+/// Where the sessions are, for readers (`sessions`, `show`): not created,
+/// so listing works on a read-only home (a missing root has no sessions).
+pub fn sessions_root_to_read() -> Result<PathBuf> {
+    Ok(data_home()?.join(SESSIONS_DIR))
+}
+
 /// `<base>/sessions`, created (with parents) if missing.
 pub fn sessions_root_under(base: &Path) -> Result<PathBuf> {
     let root = base.join(SESSIONS_DIR);

@@ -83,7 +83,9 @@ pub use atomic::{
     write_json_atomic,
 };
 pub use error::{Result, SessionError};
-pub use home::{data_home, data_home_from, sessions_root, sessions_root_under, HOME_ENV};
+pub use home::{
+    data_home, data_home_from, sessions_root, sessions_root_to_read, sessions_root_under, HOME_ENV,
+};
 pub use list::{list_sessions, list_sessions_at, SessionListing, SessionSummary, SkippedSession};
 pub use liveness::{
     effective_status, effective_status_with, hostname, job_process_alive, pid_alive,
@@ -98,5 +100,5 @@ pub use names::{
 pub use progress::{
     Heartbeat, Progress, ProgressWriter, DEFAULT_MIN_INTERVAL, PROGRESS_SCHEMA_VERSION,
 };
-pub use store::{fresh_session_id, NewSession, Session};
+pub use store::{fresh_session_id, NewSession, Session, WorkerLock};
 pub use time::{format_rfc3339, now_rfc3339, parse_rfc3339};

@@ -10,6 +10,7 @@
 //!      checkpoints/<unit>.json CHECKPOINTS_DIR
 //!      worker.log              WORKER_LOG_FILE
 //!      .lock                   LOCK_FILE
+//!      .worker.lock            WORKER_LOCK_FILE: held by the one worker
 //!      results.json            RESULTS
 //!      histories-<ID>.json     histories(ID): a solution's time histories
 //!      wake-<N>.json           wake_case(N): the markers of wake case N
@@ -34,6 +35,9 @@ pub const CHECKPOINTS_DIR: &str = "checkpoints";
 pub const WORKER_LOG_FILE: &str = "worker.log";
 /// Lock file serialising manifest updates between processes.
 pub const LOCK_FILE: &str = ".lock";
+/// Lock file held (with its pid inside) by the one process running the
+/// session's job, for the job's whole life.
+pub const WORKER_LOCK_FILE: &str = ".worker.lock";
 /// Directory (inside a session) where exports go by default.
 pub const EXPORTS_DIR: &str = "exports";
 

@@ -14,7 +14,9 @@ use super::liveness::{effective_status, hostname, job_process_alive, process_sta
 use super::manifest::{
     Manifest, Override, ShardInfo, Status, MANIFEST_SCHEMA_VERSION, PROGRAM_VERSION,
 };
-use super::names::{CHECKPOINTS_DIR, LOCK_FILE, MANIFEST_FILE, PROGRESS_FILE, WORKER_LOG_FILE};
+use super::names::{
+    CHECKPOINTS_DIR, LOCK_FILE, MANIFEST_FILE, PROGRESS_FILE, WORKER_LOCK_FILE, WORKER_LOG_FILE,
+};
 use super::progress::{Progress, ProgressWriter};
 use super::time::{compact_stamp, format_rfc3339, now_rfc3339};
 
@@ -61,6 +63,14 @@ pub struct Session {
 
 /// Held while the manifest is read-modified-written (`flock` on `.lock`).
 struct ManifestLock {
+    _file: File,
+}
+
+/// Held by the one process that runs a session's job, for the job's whole
+/// life (`flock` on `.worker.lock`, released when dropped or when the
+/// process dies). See [`Session::lock_worker`].
+#[derive(Debug)]
+pub struct WorkerLock {
     _file: File,
 }
 
@@ -358,29 +368,69 @@ impl Session {
         fs::remove_dir_all(&trash).map_err(|e| SessionError::io("remove", &trash, e))
     }
 
+    /// Takes the session's worker lock without waiting: the caller is now
+    /// the one process running the session's job until the lock is dropped.
+    /// Refused with [`SessionError::Busy`] (naming the holder's pid) when
+    /// another process holds it, and with [`SessionError::NoLocks`] on a
+    /// file system without file locks.
+    pub fn lock_worker(&self) -> Result<WorkerLock> {
+        use std::io::{Read, Seek, Write};
+        let (path, mut file) = self.open_lock_file(WORKER_LOCK_FILE)?;
+        if let Err(e) = flock(&file, libc::LOCK_EX | libc::LOCK_NB) {
+            return Err(match e.raw_os_error() {
+                Some(libc::EWOULDBLOCK) => {
+                    let mut text = String::new();
+                    let _ = file.read_to_string(&mut text);
+                    SessionError::Busy {
+                        path: self.dir.clone(),
+                        holder: text.trim().parse().ok(),
+                    }
+                }
+                Some(libc::ENOLCK | libc::EOPNOTSUPP | libc::ENOSYS) => {
+                    SessionError::NoLocks { path, error: e }
+                }
+                _ => SessionError::io("lock", &path, e),
+            });
+        }
+        // Who holds it, for a refused worker's message (best effort).
+        let _ = file.set_len(0);
+        let _ = file.rewind();
+        let _ = write!(file, "{}", std::process::id());
+        Ok(WorkerLock { _file: file })
+    }
+
     fn lock(&self) -> Result<ManifestLock> {
-        let path = self.dir.join(LOCK_FILE);
+        let (path, file) = self.open_lock_file(LOCK_FILE)?;
+        flock(&file, libc::LOCK_EX).map_err(|e| SessionError::io("lock", &path, e))?;
+        Ok(ManifestLock { _file: file })
+    }
+
+    /// The lock file `name` of this session, opened (created if missing).
+    fn open_lock_file(&self, name: &str) -> Result<(PathBuf, File)> {
+        let path = self.dir.join(name);
         let file = OpenOptions::new()
             .create(true)
             .truncate(false)
+            .read(true)
             .write(true)
             .open(&path)
             .map_err(|e| SessionError::io("open lock file", &path, e))?;
-        #[cfg(unix)]
-        {
-            use std::os::fd::AsRawFd;
-            loop {
-                // SAFETY: the descriptor is valid while `file` lives.
-                if unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX) } == 0 {
-                    break;
-                }
-                let e = io::Error::last_os_error();
-                if e.kind() != io::ErrorKind::Interrupted {
-                    return Err(SessionError::io("lock", &path, e));
-                }
-            }
+        Ok((path, file))
+    }
+}
+
+/// `flock(2)` with `operation` on `file`, retried when a signal interrupts it.
+fn flock(file: &File, operation: libc::c_int) -> io::Result<()> {
+    use std::os::fd::AsRawFd;
+    loop {
+        // SAFETY: the descriptor is valid while `file` lives.
+        if unsafe { libc::flock(file.as_raw_fd(), operation) } == 0 {
+            return Ok(());
         }
-        Ok(ManifestLock { _file: file })
+        let e = io::Error::last_os_error();
+        if e.kind() != io::ErrorKind::Interrupted {
+            return Err(e);
+        }
     }
 }
 

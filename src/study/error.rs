@@ -170,6 +170,16 @@ pub enum SetError {
     /// The whole spec is inconsistent, in words (`speeds = free needs bounds.speed_ms …`).
     #[error("{0}")]
     Inconsistent(String),
+    /// Two settings that cannot both hold: the later would be ignored.
+    #[error("--set {first} contradicts {second}: {why}")]
+    Contradiction {
+        /// The first setting, `KEY=VALUE`.
+        first: String,
+        /// The other: `--set KEY=VALUE`, or the study's own setting.
+        second: String,
+        /// Why they cannot both hold, and what to do instead.
+        why: String,
+    },
     /// A setting of one part of a study.
     #[error("part `{part}`: {source}")]
     Part {
@@ -218,6 +228,7 @@ impl SetError {
             SetError::NotKeyValue { .. }
             | SetError::Spec(_)
             | SetError::Inconsistent(_)
+            | SetError::Contradiction { .. }
             | SetError::Part { .. } => None,
         }
     }

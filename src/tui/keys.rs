@@ -269,7 +269,8 @@ use Context as C;
 pub static KEYS: &[Binding] = &[
     // Dialogs and text entry come first: they take the keys they name.
     b!(&[Key::Ctrl('c')], "^C", "quit", "quit from anywhere, even a form (jobs keep running)", Action::Quit, &[C::Filter, C::Launch, C::Export, C::Rename, C::Confirm, C::Help], false),
-    b!(&[Key::Ch('y'), Key::Enter], "y/Enter", "yes", "confirm", Action::Yes, &[C::Confirm], true),
+    // Only an explicit `y`: a stray Enter must not delete a session.
+    b!(&[Key::Ch('y')], "y", "yes", "confirm", Action::Yes, &[C::Confirm], true),
     b!(&[Key::Ch('n'), Key::Esc], "n/Esc", "no", "keep things as they are", Action::No, &[C::Confirm], true),
     b!(&[Key::Enter], "Enter", "keep", "keep the filter, first match selected", Action::Open, &[C::Filter], true),
     b!(&[Key::Esc], "Esc", "clear", "clear the filter", Action::Back, &[C::Filter], true),

@@ -174,6 +174,46 @@ fn unknown_key(key: &str) -> SetError {
 }
 
 impl StudySpec {
+    /// Refuses `--set`s (`(key, value)` in order, already applied) that
+    /// contradict each other or the study, where one would silently be
+    /// ignored: a speed variable set (`fixed.speed_ms`, `bounds.speed_ms`)
+    /// while the study sweeps listed `speeds` (every point flies its listed
+    /// speed), and one variable both fixed and bounded.
+    pub fn check_contradictions(&self, sets: &[(&str, &str)]) -> Result<(), SetError> {
+        let given = |key: &str| sets.iter().rev().find(|(k, _)| *k == key);
+        let speed = Variable::SpeedMs.key();
+        for key in [format!("fixed.{speed}"), format!("bounds.{speed}")] {
+            let (Some(&(k, v)), Speeds::List(list)) = (given(&key), &self.speeds) else {
+                continue;
+            };
+            let second = match given("speeds") {
+                Some((sk, sv)) => format!("--set {sk}={sv}"),
+                None => format!("the study's speeds = {list:?}"),
+            };
+            return Err(SetError::Contradiction {
+                first: format!("{k}={v}"),
+                second,
+                why: "a sweep over listed speeds flies every point at its own speed; \
+                      drop one (speeds=free with bounds.speed_ms optimises the speed)"
+                    .into(),
+            });
+        }
+        for &(k, v) in sets {
+            let Some(name) = k.strip_prefix("fixed.") else {
+                continue;
+            };
+            if let Some((bk, bv)) = given(&format!("bounds.{name}")) {
+                return Err(SetError::Contradiction {
+                    first: format!("{k}={v}"),
+                    second: format!("--set {bk}={bv}"),
+                    why: "a variable is either held fixed or optimised within bounds; give one"
+                        .into(),
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Apply one `--set KEY=VALUE`.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), SetError> {
         match key {

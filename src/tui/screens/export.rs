@@ -197,12 +197,15 @@ impl ExportDialog {
     /// Writes the file; returns its path.
     pub fn write(&self) -> Result<PathBuf, String> {
         let s = Session::open_path(&self.session_dir).map_err(|e| e.to_string())?;
-        let results: StudyResults = s.read_result(names::RESULTS).map_err(|_| {
-            format!(
-                "session {} has no results yet: export once the job has finished",
-                s.id()
-            )
-        })?;
+        let results: StudyResults = s
+            .read_result_opt(names::RESULTS)
+            .map_err(|e| e.to_string())?
+            .ok_or_else(|| {
+                format!(
+                    "session {} has no results yet: export once the job has finished",
+                    s.id()
+                )
+            })?;
         let solution = match self.what() {
             What::Solutions => None,
             _ if self.solution.trim().is_empty() => None,

@@ -22,7 +22,9 @@ fn columns() -> Vec<Column<SessionRow>> {
     vec![
         Column {
             title: "name",
-            width: Constraint::Fill(1),
+            // Never squeezed out (at 60 columns the fixed ones would take
+            // it all and the rows would look alike): the last columns give.
+            width: Constraint::Min(12),
             cell: |r| r.display_name(),
             sort: |r| SortKey::Text(r.display_name().to_lowercase()),
         },
