@@ -107,11 +107,11 @@ fn bench_eval(args: &BenchArgs) -> CliResult {
             "workload": "pigeon, thesis Table 4 kinematics, V = 12.1 m/s, full model",
         }))
     } else {
-        println!(
+        outln!(
             "eval: {median:.1} µs per 32 × 400 evaluation (median of {} batches, best {best:.1} µs; {} momentum passes each; one thread)",
             batch_means.len(),
             sample.momentum_passes
-        );
+        )?;
         Ok(())
     }
 }
@@ -149,13 +149,13 @@ fn bench_optimise(args: &BenchArgs) -> CliResult {
             "workload": "min-power-cruise at defaults (4096 starts, search 8 × 64, solutions 32 × 400)",
         }))
     } else {
-        println!(
+        outln!(
             "optimise: min-power-cruise in {wall:.1} s on {threads} threads ({} starts, {} converged; {} solutions in {} families)",
             p.starts.total,
             p.starts.converged,
             p.solutions.len(),
             p.families.len()
-        );
+        )?;
         Ok(())
     }
 }
@@ -188,11 +188,11 @@ fn bench_wake(args: &BenchArgs) -> CliResult {
             "workload": "wake-min-power-cruise settings (K = 8, 20 releases and 400 steps per beat, 3 beats, fields) for the thesis Table 4 wingbeat",
         }))
     } else {
-        println!(
+        outln!(
             "wake: {wall:.2} s on {threads} threads ({} markers, {} field planes)",
             case.wake.markers.len(),
             case.fields.len()
-        );
+        )?;
         Ok(())
     }
 }
@@ -247,10 +247,10 @@ fn bench_sweep(args: &BenchArgs) -> CliResult {
             "workload": "cruise-speed-sweep at 4, 8, 12, 16, 20 m/s with k = 3 (243 starts per point); singles on one thread each",
         }))
     } else {
-        println!(
+        outln!(
             "sweep: {} points in {sweep:.1} s on {threads} threads; one by one on one thread {single_total:.1} s; speedup {speedup:.2} (target ≥ 1.8)",
             speeds.len()
-        );
+        )?;
         Ok(())
     }
 }

@@ -12,9 +12,12 @@ use crate::job::merge::MergeError;
 use crate::job::JobError;
 use crate::preset::BuildError;
 use crate::preset::PresetError;
+use crate::session::output::OutputError;
 use crate::session::SessionError;
 use crate::study::error::ErrorKind;
 
+/// Exit code of success (also of a command whose reader closed its output).
+pub const SUCCESS: i32 = 0;
 /// Exit code of bad input (and a session that is not there).
 pub const BAD_INPUT: i32 = 2;
 /// Exit code of every other failure.
@@ -37,6 +40,9 @@ pub enum CliError {
     Export(ExportError),
     /// A job could not be planned or did not finish.
     Job(JobError),
+    /// An output could not be written (the path refused: exit code 2; the
+    /// write failed: 1; standard output closed by its reader: 0, quietly).
+    Output(OutputError),
 }
 
 impl CliError {
@@ -49,7 +55,16 @@ impl CliError {
             CliError::Preset(e) => preset_code(e),
             CliError::Export(e) => export_code(e),
             CliError::Job(e) => job_code(e),
+            CliError::Output(e) if e.is_closed_pipe() => SUCCESS,
+            CliError::Output(e) if e.is_bad_input() => BAD_INPUT,
+            CliError::Output(_) => FAILURE,
         }
+    }
+
+    /// True when standard output was closed by its reader (`… | head`):
+    /// the command ends with success and says nothing.
+    pub fn is_closed_pipe(&self) -> bool {
+        matches!(self, CliError::Output(e) if e.is_closed_pipe())
     }
 }
 
@@ -147,6 +162,7 @@ impl fmt::Display for CliError {
             CliError::Preset(e) => e.fmt(f),
             CliError::Export(e) => e.fmt(f),
             CliError::Job(e) => e.fmt(f),
+            CliError::Output(e) => e.fmt(f),
         }
     }
 }
@@ -166,6 +182,12 @@ impl From<SessionError> for CliError {
 impl From<ExportError> for CliError {
     fn from(e: ExportError) -> Self {
         CliError::Export(e)
+    }
+}
+
+impl From<OutputError> for CliError {
+    fn from(e: OutputError) -> Self {
+        CliError::Output(e)
     }
 }
 

@@ -5,7 +5,7 @@ use serde_json::{json, Value};
 use std::path::PathBuf;
 
 use super::error::{CliError, CliResult};
-use super::output::{fixed, print_json, write_file_atomic};
+use super::output::{check_user_output, fixed, print_json, write_user_output};
 use crate::model::geometry::{PathFrame, WingGeometry};
 use crate::model::named::UnknownName;
 use crate::model::{
@@ -63,12 +63,48 @@ pub struct EvalArgs {
     /// Print one JSON document instead of the table.
     #[arg(long)]
     pub json: bool,
-    /// Write the time histories (per time point, and α, c_l per element) to this CSV file.
-    #[arg(long, value_name = "FILE.csv")]
+    /// Write the time histories (per time point, and α, c_l per element) to this CSV file (`-`: standard output).
+    #[arg(long, value_name = "FILE.csv", value_hint = clap::ValueHint::FilePath)]
     pub history: Option<PathBuf>,
-    /// Write the wingtip and wrist paths over one beat (body axes, N_t instants) to this CSV file.
-    #[arg(long, value_name = "FILE.csv")]
+    /// Write the wingtip and wrist paths over one beat (body axes, N_t instants) to this CSV file (`-`: standard output).
+    #[arg(long, value_name = "FILE.csv", value_hint = clap::ValueHint::FilePath)]
     pub paths: Option<PathBuf>,
+    /// Overwrite an existing regular file given to --history or --paths.
+    #[arg(long)]
+    pub force: bool,
+}
+
+impl EvalArgs {
+    /// The outputs to standard output (`-`) among --history and --paths.
+    fn to_stdout(&self) -> usize {
+        [&self.history, &self.paths]
+            .into_iter()
+            .filter(|p| p.as_deref().is_some_and(|p| p.as_os_str() == "-"))
+            .count()
+    }
+
+    /// Standard output carries one document: at most one of --history -
+    /// and --paths -, and then not --json (the table goes to stderr).
+    fn check_outputs(&self) -> CliResult {
+        match self.to_stdout() {
+            0 => {}
+            1 if !self.json => {}
+            1 => {
+                return Err(CliError::BadInput(
+                    "--json and an output to standard output (`-`) cannot share it; give one a file".into(),
+                ))
+            }
+            _ => {
+                return Err(CliError::BadInput(
+                    "--history - and --paths - cannot both go to standard output; give one a file".into(),
+                ))
+            }
+        }
+        for path in [&self.history, &self.paths].into_iter().flatten() {
+            check_user_output(path, self.force)?;
+        }
+        Ok(())
+    }
 }
 
 /// The command-line flag for a model input name, for error messages.
@@ -100,6 +136,7 @@ fn bad_flag(err: RangeError) -> CliError {
 
 /// Run `wingbeat eval`.
 pub fn run(args: &EvalArgs) -> CliResult {
+    args.check_outputs()?;
     let bird = preset::bird::load(&args.bird)?;
     let variant: Variant = args
         .model
@@ -143,8 +180,8 @@ pub fn run(args: &EvalArgs) -> CliResult {
         let csv =
             crate::export::history::to_csv(histories, crate::export::history::HistoryColumns::All)
                 .map_err(|e| CliError::Failure(e.to_string()))?;
-        write_file_atomic(path, &csv)?;
-        eprintln!("wrote time histories to {}", path.display());
+        write_user_output(path, &csv, args.force)?;
+        wrote("time histories", path);
     }
     if let Some(path) = &args.paths {
         let geometry = WingGeometry::new(&bird, resolution)
@@ -152,14 +189,24 @@ pub fn run(args: &EvalArgs) -> CliResult {
         let samples = geometry.paths(&kinematics, resolution.timesteps, PathFrame::Body);
         let csv = crate::export::wingbeat::paths_csv(&samples)
             .map_err(|e| CliError::Failure(e.to_string()))?;
-        write_file_atomic(path, &csv)?;
-        eprintln!("wrote tip and wrist paths to {}", path.display());
+        write_user_output(path, &csv, args.force)?;
+        wrote("tip and wrist paths", path);
     }
     if args.json {
         print_json(&to_json(args, &bird.name, variant, &eval))
-    } else {
-        print!("{}", table(args, &bird.name, variant, &eval));
+    } else if args.to_stdout() > 0 {
+        // Standard output carries the CSV: the table goes to stderr.
+        super::output::note(table(args, &bird.name, variant, &eval).trim_end());
         Ok(())
+    } else {
+        super::output::print_text(&table(args, &bird.name, variant, &eval))
+    }
+}
+
+/// Says on stderr which file got `what` (nothing for standard output).
+fn wrote(what: &str, path: &std::path::Path) {
+    if path.as_os_str() != "-" {
+        note!("wrote {what} to {}", path.display());
     }
 }
 

@@ -7,7 +7,7 @@ use clap::Args;
 use std::path::{Path, PathBuf};
 
 use super::error::{CliError, CliResult};
-use super::output::write_file_atomic;
+use super::output::{check_user_output, report_written, write_user_output};
 use crate::export::{self, tables, ExportError, Format, FrameChoice, PictureOptions, What};
 use crate::job::histories::stored_or_replayed;
 use crate::session::{self, names, Session};
@@ -27,10 +27,14 @@ pub struct ExportArgs {
     /// File format.
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
-    /// Output file (default: `exports/WHAT[-ID].EXT` in the session directory;
-    /// for `--what tables --format csv`, a directory for one file per table).
-    #[arg(long)]
+    /// Output file, `-` for standard output (default: `exports/WHAT[-ID].EXT`
+    /// in the session directory; for `--what tables --format csv`, a
+    /// directory for one file per table). An existing file needs --force.
+    #[arg(long, value_hint = clap::ValueHint::AnyPath)]
     pub out: Option<PathBuf>,
+    /// Overwrite existing regular files given by --out.
+    #[arg(long)]
+    pub force: bool,
     /// With `--what tables`: only this table (see `wingbeat show SESSION --json`).
     #[arg(long)]
     pub table: Option<String>,
@@ -49,38 +53,73 @@ fn create_dir(dir: &Path) -> CliResult {
         .map_err(|e| CliError::Failure(format!("cannot create {}: {e}", dir.display())))
 }
 
-/// Writes the study's tables: one CSV file each (into a directory), or one JSON file.
+/// Where an export goes: the path the user gave (`-` for standard output,
+/// an existing file only with `--force`), or wingbeat's own default in the
+/// session's `exports/` (replaced atomically, like every session file).
+enum Destination {
+    /// `--out PATH`.
+    Given(PathBuf),
+    /// `SESSION/exports/NAME`.
+    Default(PathBuf),
+}
+
+impl Destination {
+    fn write(&self, bytes: &[u8], force: bool) -> CliResult {
+        match self {
+            Destination::Given(path) => {
+                write_user_output(path, bytes, force)?;
+                report_written(path)
+            }
+            Destination::Default(path) => {
+                if let Some(dir) = path.parent() {
+                    create_dir(dir)?;
+                }
+                session::write_atomic(path, bytes)?;
+                outln!("{}", path.display())
+            }
+        }
+    }
+}
+
+/// Writes the study's tables: one CSV file each (into a directory; one
+/// table to standard output with `--out -`), or one JSON file.
 fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliResult {
     let tables = tables::select(results, args.table.as_deref())?;
     let default_dir = s.path().join(names::EXPORTS_DIR);
     match args.format {
         Format::Json => {
-            let path = args
-                .out
-                .clone()
-                .unwrap_or_else(|| default_dir.join("tables.json"));
-            if let Some(dir) = path.parent() {
-                create_dir(dir)?;
-            }
-            write_file_atomic(&path, &tables::tables_json(&tables)?)?;
-            println!("{}", path.display());
+            let to = match &args.out {
+                Some(p) => Destination::Given(p.clone()),
+                None => Destination::Default(default_dir.join("tables.json")),
+            };
+            to.write(&tables::tables_json(&tables)?, args.force)
         }
-        Format::Csv => {
-            let dir = args.out.clone().unwrap_or(default_dir);
-            create_dir(&dir)?;
-            for t in tables {
-                let path = dir.join(format!("{}.csv", t.name));
-                write_file_atomic(&path, &tables::table_csv(t)?)?;
-                println!("{}", path.display());
+        Format::Csv => match &args.out {
+            Some(out) if out.as_os_str() == "-" => match tables.as_slice() {
+                [one] => Destination::Given(out.clone()).write(&tables::table_csv(one)?, args.force),
+                _ => Err(CliError::BadInput(format!(
+                    "--out - writes one CSV table: give --table NAME (this session's tables: {}) or --format json",
+                    tables.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(", ")
+                ))),
+            },
+            given => {
+                let dir = given.clone().unwrap_or(default_dir);
+                create_dir(&dir)?;
+                for t in &tables {
+                    let path = dir.join(format!("{}.csv", t.name));
+                    let to = match given {
+                        Some(_) => Destination::Given(path),
+                        None => Destination::Default(path),
+                    };
+                    to.write(&tables::table_csv(t)?, args.force)?;
+                }
+                Ok(())
             }
-        }
+        },
         Format::Vtk => {
-            return Err(
-                ExportError::Unsupported("--format vtk applies to --what wake and field").into(),
-            )
+            Err(ExportError::Unsupported("--format vtk applies to --what wake and field").into())
         }
     }
-    Ok(())
 }
 
 /// Run `wingbeat export`: write the file and print its path on stdout.
@@ -94,6 +133,10 @@ pub fn run(args: &ExportArgs) -> CliResult {
             s.id()
         ))
     })?;
+    let single_file = !(args.what == What::Tables && args.format == Format::Csv);
+    if let (Some(out), true) = (&args.out, single_file) {
+        check_user_output(out, args.force)?;
+    }
     if args.what == What::Tables {
         return export_tables(&s, &results, args);
     }
@@ -115,15 +158,13 @@ pub fn run(args: &ExportArgs) -> CliResult {
             },
         },
     )?;
-    let path = match &args.out {
-        Some(p) => p.clone(),
-        None => {
-            let dir = s.path().join(names::EXPORTS_DIR);
-            create_dir(&dir)?;
-            dir.join(format!("{}.{}", rendered.name, args.format.extension()))
-        }
+    let to = match &args.out {
+        Some(p) => Destination::Given(p.clone()),
+        None => Destination::Default(s.path().join(names::EXPORTS_DIR).join(format!(
+            "{}.{}",
+            rendered.name,
+            args.format.extension()
+        ))),
     };
-    write_file_atomic(&path, &rendered.bytes)?;
-    println!("{}", path.display());
-    Ok(())
+    to.write(&rendered.bytes, args.force)
 }

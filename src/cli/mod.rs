@@ -4,6 +4,18 @@
 //! Floor 8 of `docs/architecture.md`: flags in, one call into `job` or
 //! `export`, output out; [`error`] is where every error becomes an exit code.
 
+/// Print a formatted line on standard output: `outln!("{x}")?` (a
+/// [`CliResult`]; a closed pipe is [`CliError::is_closed_pipe`]).
+macro_rules! outln {
+    () => { $crate::cli::output::print_line("") };
+    ($($arg:tt)*) => { $crate::cli::output::print_line(&format!($($arg)*)) };
+}
+
+/// A formatted message on standard error (lost, not fatal, if stderr is closed).
+macro_rules! note {
+    ($($arg:tt)*) => { $crate::cli::output::note(&format!($($arg)*)) };
+}
+
 pub mod bench;
 pub mod error;
 pub mod eval;
@@ -100,9 +112,10 @@ pub fn main() -> Start {
 /// The exit code of a command's result, its error reported on stderr.
 pub fn exit_code(result: CliResult) -> i32 {
     match result {
-        Ok(()) => 0,
+        Ok(()) => error::SUCCESS,
+        Err(e) if e.is_closed_pipe() => error::SUCCESS,
         Err(e) => {
-            eprintln!("wingbeat: error: {e}");
+            output::note(&format!("wingbeat: error: {e}"));
             e.exit_code()
         }
     }

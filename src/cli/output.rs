@@ -1,23 +1,59 @@
-//! Writing results: JSON documents on stdout, files written atomically.
+//! What the commands print and write: text and JSON documents on standard
+//! output, messages on standard error, and the files the user names, all
+//! through the one output writer ([`crate::session::output`]: `-` is
+//! standard output, existing files need `--force`, links are followed,
+//! devices and FIFOs written through). A closed pipe on standard output
+//! (`wingbeat … | head`) ends the command quietly with success
+//! ([`CliError::exit_code`](super::CliError::exit_code)).
 
 use std::io::Write;
 use std::path::Path;
 
 use super::error::{CliError, CliResult};
+use crate::session::output::{self as writer, Output};
+
+/// Print `text` on standard output (no newline added).
+pub fn print_text(text: &str) -> CliResult {
+    Ok(writer::write_stdout(text.as_bytes())?)
+}
+
+/// Print one line on standard output; `outln!` formats into it.
+pub fn print_line(text: &str) -> CliResult {
+    print_text(&format!("{text}\n"))
+}
+
+/// A message on standard error. A closed or full standard error loses the
+/// message, never the command.
+pub fn note(text: &str) {
+    let _ = writeln!(std::io::stderr().lock(), "{text}");
+}
 
 /// Print one JSON document on stdout.
 pub fn print_json(value: &serde_json::Value) -> CliResult {
-    let mut out = std::io::stdout().lock();
-    serde_json::to_writer_pretty(&mut out, value)
-        .map_err(|e| CliError::Failure(format!("cannot write JSON to stdout: {e}")))?;
-    writeln!(out).map_err(|e| CliError::Failure(format!("cannot write to stdout: {e}")))
+    let mut bytes = serde_json::to_vec_pretty(value)
+        .map_err(|e| CliError::Failure(format!("cannot serialise JSON: {e}")))?;
+    bytes.push(b'\n');
+    Ok(writer::write_stdout(&bytes)?)
 }
 
-/// Write `bytes` to `path` through a temporary file in the same directory and
-/// a rename, so the file is either the old one or the whole new one.
-pub fn write_file_atomic(path: &Path, bytes: &[u8]) -> CliResult {
-    crate::session::write_atomic(path, bytes)
-        .map_err(|e| CliError::Failure(format!("cannot write {}: {e}", path.display())))
+/// Write `bytes` to the output the user named (`-` is standard output);
+/// an existing regular file is overwritten only with `force`.
+pub fn write_user_output(path: &Path, bytes: &[u8], force: bool) -> CliResult {
+    Ok(writer::write_output(&Output::from_arg(path), bytes, force)?)
+}
+
+/// Refuse, before any work, an output [`write_user_output`] would refuse.
+pub fn check_user_output(path: &Path, force: bool) -> CliResult {
+    Ok(writer::check_output(&Output::from_arg(path), force)?)
+}
+
+/// Tell where an output went: its path on standard output (what scripts
+/// read), or nothing when the output itself went to standard output.
+pub fn report_written(path: &Path) -> CliResult {
+    match Output::from_arg(path) {
+        Output::Stdout => Ok(()),
+        Output::Path(p) => print_line(&p.display().to_string()),
+    }
 }
 
 /// Format a float for tables: fixed decimals, `—` for non-finite values.

@@ -41,10 +41,10 @@ pub fn run(json_output: bool) -> CliResult {
         return print_json(&json!({ "presets": rows }));
     }
     let width = rows.iter().map(|r| r.name.len()).max().unwrap_or(4).max(4);
-    println!("{:<width$}  {:<6}  description", "name", "kind");
+    outln!("{:<width$}  {:<6}  description", "name", "kind")?;
     for r in &rows {
-        println!("{:<width$}  {:<6}  {}", r.name, r.kind, r.description);
+        outln!("{:<width$}  {:<6}  {}", r.name, r.kind, r.description)?;
     }
-    println!("\nBirds also: --bird mass:KG (allometric, van den Berg & Rayner 1995) or --bird FILE.toml.");
+    outln!("\nBirds also: --bird mass:KG (allometric, van den Berg & Rayner 1995) or --bird FILE.toml.")?;
     Ok(())
 }

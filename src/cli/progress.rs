@@ -71,7 +71,7 @@ impl ProgressDisplay {
             || fraction - s.last_fraction >= 0.05
             || s.last_stage != u.stage;
         if due {
-            eprintln!(
+            note!(
                 "{}: {} {}/{} starts ({:.0} %), {best}",
                 self.name,
                 u.stage,
@@ -119,11 +119,11 @@ impl crate::job::Observer for StderrObserver {
 
     fn wake_step(&self, study: &str, step: usize, total: usize) {
         if step % 400 == 0 || step == total {
-            eprintln!("{study}: wake step {step}/{total}");
+            note!("{study}: wake step {step}/{total}");
         }
     }
 
     fn note(&self, text: &str) {
-        eprintln!("{text}");
+        note!("{text}");
     }
 }

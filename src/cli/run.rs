@@ -78,7 +78,7 @@ pub fn run(args: &RunArgs) -> CliResult {
         Outcome::Shard(done) => shard_done(&done, args.json),
         Outcome::Detached(worker) => detached(&worker, args.json),
         Outcome::AlreadyFinished { session, shard } => {
-            eprintln!("session {} is already finished", session.id());
+            note!("session {} is already finished", session.id());
             if shard {
                 return Ok(()); // a shard has no results of its own
             }
@@ -98,8 +98,8 @@ fn shard_done(done: &ShardDone, json: bool) -> CliResult {
             "starts": done.starts,
         }))
     } else {
-        println!("{}", done.session);
-        eprintln!("{}", done.message);
+        outln!("{}", done.session)?;
+        note!("{}", done.message);
         Ok(())
     }
 }
@@ -114,8 +114,8 @@ fn detached(worker: &Detached, json: bool) -> CliResult {
         }))
     } else {
         let log = worker.path.join(names::WORKER_LOG_FILE);
-        println!("{}", worker.session);
-        eprintln!(
+        outln!("{}", worker.session)?;
+        note!(
             "started worker {} for session {} (log: {}); follow it with `wingbeat show {}`",
             worker.pid,
             worker.session,
@@ -139,7 +139,7 @@ pub(super) fn output(results: &StudyResults, json: bool) -> CliResult {
         })?;
         print_json(&value)
     } else {
-        print!("{}", super::show::results_table(results));
+        super::output::print_text(&super::show::results_table(results))?;
         Ok(())
     }
 }

@@ -20,22 +20,22 @@ pub fn sessions(json_output: bool) -> CliResult {
         }));
     }
     if listing.sessions.is_empty() {
-        println!(
+        outln!(
             "no sessions under {} (start one with `wingbeat run STUDY`)",
             root.display()
-        );
+        )?;
     } else {
-        println!(
+        outln!(
             "{:<40} {:<20} {:<14} {:<12} {:>10}  created",
             "session", "study", "bird", "status", "progress"
-        );
+        )?;
         for s in &listing.sessions {
             let progress = s
                 .progress
                 .as_ref()
                 .map(|p| format!("{}/{}", p.units_done, p.units_total))
                 .unwrap_or_default();
-            println!(
+            outln!(
                 "{:<40} {:<20} {:<14} {:<12} {:>10}  {}",
                 s.id,
                 s.study,
@@ -43,11 +43,11 @@ pub fn sessions(json_output: bool) -> CliResult {
                 s.status.as_str(),
                 progress,
                 s.created
-            );
+            )?;
         }
     }
     for s in &listing.skipped {
-        eprintln!("skipped {}: {}", s.path.display(), s.reason);
+        note!("skipped {}: {}", s.path.display(), s.reason);
     }
     Ok(())
 }
@@ -136,11 +136,11 @@ pub fn show(which: &str, json_output: bool) -> CliResult {
         }));
     }
     for line in about(&session, &manifest, status, progress.as_ref()) {
-        println!("{line}");
+        outln!("{line}")?;
     }
     if let Some(r) = &results {
-        println!();
-        print!("{}", results_table(r));
+        outln!()?;
+        super::output::print_text(&results_table(r))?;
     }
     Ok(())
 }

@@ -81,30 +81,30 @@ pub fn run(args: &SlurmArgs) -> CliResult {
             "merge_job": jobs.as_ref().map(|j| &j.1),
         }));
     }
-    println!("array script  {}", plan.array_script_path().display());
-    println!("merge script  {}", plan.merge_script_path().display());
-    println!(
+    outln!("array script  {}", plan.array_script_path().display())?;
+    outln!("merge script  {}", plan.merge_script_path().display())?;
+    outln!(
         "sessions      {}-shard{{0..{}}}of{}  →  merged {}",
         merged.display(),
         plan.shards - 1,
         plan.shards,
         merged.display()
-    );
+    )?;
     match &jobs {
         Some((array, merge)) => {
-            println!(
+            outln!(
                 "submitted     array job {array} ({} tasks), merge job {merge} (after the array)",
                 plan.shards
-            );
+            )?;
         }
         None => {
-            println!("submit with:");
+            outln!("submit with:")?;
             for c in plan.submit_commands() {
-                println!("  {c}");
+                outln!("  {c}")?;
             }
         }
     }
-    println!("watch with:   squeue --me    (or the workbench's Jobs tab)");
-    println!("results:      wingbeat show {}", merged.display());
+    outln!("watch with:   squeue --me    (or the workbench's Jobs tab)")?;
+    outln!("results:      wingbeat show {}", merged.display())?;
     Ok(())
 }

@@ -22,7 +22,7 @@ use super::error::{Result, SessionError};
 static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
 
 /// The directory that holds `path` (`.` for a bare file name).
-fn parent_dir(path: &Path) -> &Path {
+pub(super) fn parent_dir(path: &Path) -> &Path {
     match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
@@ -30,7 +30,7 @@ fn parent_dir(path: &Path) -> &Path {
 }
 
 /// A fresh, unique temporary path next to `path`.
-fn temp_path_for(path: &Path) -> Result<PathBuf> {
+pub(super) fn temp_path_for(path: &Path) -> Result<PathBuf> {
     let name = path.file_name().ok_or_else(|| SessionError::InvalidName {
         kind: "file path",
         name: path.display().to_string(),
@@ -61,7 +61,7 @@ pub fn temp_file_pid(file_name: &str) -> Option<u32> {
 }
 
 /// Best-effort `fsync` of a directory, so a completed rename survives a crash.
-fn sync_dir(dir: &Path) {
+pub(super) fn sync_dir(dir: &Path) {
     if let Ok(d) = File::open(dir) {
         let _ = d.sync_all();
     }

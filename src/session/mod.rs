@@ -74,6 +74,7 @@ mod list;
 mod liveness;
 mod manifest;
 pub mod names;
+pub mod output;
 mod progress;
 mod store;
 pub mod time;

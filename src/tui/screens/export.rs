@@ -2,7 +2,10 @@
 //! paths), format (CSV, JSON, VTK for postures and paths) and path (default
 //! `exports/` in the session directory). The bytes come from
 //! [`crate::export::render`], the code path of `wingbeat export`, and are
-//! written with [`session::write_atomic`]. Kinematics and forces are the
+//! written with the output writer of `wingbeat export`
+//! ([`session::output::write_path`]: a link is followed, a FIFO or device
+//! written through, a regular file replaced atomically — the dialog shows
+//! the path it will write, so writing it is the user's confirmation). Kinematics and forces are the
 //! time histories the run stored in the session (`histories-ID.json`);
 //! nothing here evaluates the model, and a session without stored
 //! histories says so (`wingbeat export` replays them).
@@ -235,7 +238,7 @@ impl ExportDialog {
             std::fs::create_dir_all(dir)
                 .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         }
-        session::write_atomic(&path, &bytes).map_err(|e| e.to_string())?;
+        session::output::write_path(&path, &bytes, true).map_err(|e| e.to_string())?;
         Ok(path)
     }
 
