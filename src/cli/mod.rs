@@ -27,6 +27,7 @@ pub mod progress;
 pub mod run;
 pub mod show;
 pub mod slurm;
+pub mod tables;
 
 use clap::{Parser, Subcommand};
 

@@ -139,7 +139,10 @@ pub(super) fn output(results: &StudyResults, json: bool) -> CliResult {
         })?;
         print_json(&value)
     } else {
-        super::output::print_text(&super::show::results_table(results))?;
+        super::output::print_text(&super::show::results_text(
+            results,
+            super::tables::output_width(),
+        ))?;
         Ok(())
     }
 }

@@ -140,7 +140,7 @@ pub fn show(which: &str, json_output: bool) -> CliResult {
     }
     if let Some(r) = &results {
         outln!()?;
-        super::output::print_text(&results_table(r))?;
+        super::output::print_text(&results_text(r, super::tables::output_width()))?;
     }
     Ok(())
 }
@@ -165,8 +165,21 @@ fn solution_row(s: &Solution) -> String {
     )
 }
 
-/// Human-readable table of a study's results.
-pub fn results_table(r: &StudyResults) -> String {
+/// The results as text, `width` characters wide where the columns allow:
+/// the header, an optimisation's best solution of every family at each
+/// point (and a sweep's minimum-power speed), a scan's or a wake study's
+/// tables, and the summary's checked statements.
+pub fn results_text(r: &StudyResults, width: usize) -> String {
+    let mut out = results_table(r);
+    if r.points.is_empty() || r.wake.is_some() {
+        out.push_str(&super::tables::tables_text(r, width));
+    }
+    out.push_str(&super::tables::statements_text(r));
+    out
+}
+
+/// The header and the points of a study's results.
+fn results_table(r: &StudyResults) -> String {
     let mut out = String::new();
     out.push_str(&format!(
         "{} · {} · session {}\n",

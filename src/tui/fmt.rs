@@ -51,24 +51,10 @@ pub fn num(x: Option<f64>, digits: usize) -> String {
     }
 }
 
-/// A compact number for chart axes: up to 4 significant figures.
+/// A compact number for chart axes: up to 4 significant figures
+/// ([`crate::export::tables::compact_number`], the tables' cells).
 pub fn axis(x: f64) -> String {
-    let a = x.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if (x - x.round()).abs() < 1e-9 && a < 1e5 {
-        format!("{x:.0}")
-    } else if !(1e-3..1e5).contains(&a) {
-        format!("{x:.1e}")
-    } else if a >= 100.0 {
-        format!("{x:.0}")
-    } else if a >= 10.0 {
-        format!("{x:.1}")
-    } else if a >= 1.0 {
-        format!("{x:.2}")
-    } else {
-        format!("{x:.3}")
-    }
+    crate::export::tables::compact_number(x)
 }
 
 /// A text progress bar `█████░░░░░` of `width` cells.

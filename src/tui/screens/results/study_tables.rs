@@ -1,6 +1,8 @@
 //! The tables view: every table of the results document (`global-minima`,
 //! `envelopes`, a scan's or a wake study's own tables) and the summary's
-//! checked statements, as `wingbeat export --what tables` writes them.
+//! checked statements, as `wingbeat export --what tables` writes them and
+//! `wingbeat show` prints them (cells and statements from
+//! [`crate::export::tables`]).
 //! Scans and other studies without sweep points open on it.
 
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -10,47 +12,12 @@ use ratatui::Frame;
 
 use super::ResultsScreen;
 use crate::study::results::{StudyResults, Table as TableData};
-use crate::tui::fmt::{axis, truncate};
+use crate::export::tables::{cell_text as cell, statements};
+use crate::tui::fmt::truncate;
 use crate::tui::theme::Theme;
 
 /// Widest column (characters).
 const MAX_COLUMN: usize = 14;
-
-/// The checked statements of the summary (`summary.result.statements` of a
-/// scan, `summary.headline.statements` of a study): claim, whether it holds,
-/// what the run shows.
-pub fn statements(r: &StudyResults) -> Vec<(String, bool, String)> {
-    let list = r
-        .summary
-        .pointer("/result/statements")
-        .or_else(|| r.summary.pointer("/headline/statements"))
-        .and_then(|v| v.as_array());
-    list.map(|l| {
-        l.iter()
-            .map(|s| {
-                let text = |k: &str| s.get(k).and_then(|v| v.as_str()).unwrap_or("").to_string();
-                let holds = s.get("holds").and_then(|v| v.as_bool()).unwrap_or(false);
-                (text("claim"), holds, text("result"))
-            })
-            .collect()
-    })
-    .unwrap_or_default()
-}
-
-/// A cell as text: numbers to 4 significant figures, strings as they are.
-pub fn cell(v: &serde_json::Value) -> String {
-    match v {
-        serde_json::Value::Null => "–".into(),
-        // A rounding residue such as -1e-17 reads as 0, not `-0`.
-        serde_json::Value::Number(n) => match n.as_f64() {
-            Some(x) if x.abs() < 1e-12 => "0".into(),
-            Some(x) => axis(x),
-            None => n.to_string(),
-        },
-        serde_json::Value::String(s) => s.clone(),
-        other => other.to_string(),
-    }
-}
 
 /// Draws the view: the checked statements, then the selected table.
 pub fn render(s: &ResultsScreen, frame: &mut Frame, area: Rect, theme: &Theme) {
@@ -111,16 +78,12 @@ pub fn render(s: &ResultsScreen, frame: &mut Frame, area: Rect, theme: &Theme) {
 fn claim_lines(r: &StudyResults, theme: &Theme) -> Vec<Line<'static>> {
     statements(r)
         .into_iter()
-        .map(|(claim, holds, result)| {
-            let (mark, style) = if holds {
-                ("✓ ", theme.ok())
-            } else {
-                ("✗ ", theme.error())
-            };
+        .map(|s| {
+            let style = if s.holds { theme.ok() } else { theme.error() };
             Line::from(vec![
-                Span::styled(mark, style),
-                Span::raw(claim),
-                Span::styled(format!(" — {result}"), theme.dim()),
+                Span::styled(format!("{} ", s.mark()), style),
+                Span::raw(s.claim),
+                Span::styled(format!(" — {}", s.result), theme.dim()),
             ])
         })
         .collect()
@@ -169,21 +132,4 @@ fn render_table(t: &TableData, first_row: usize, frame: &mut Frame, area: Rect, 
         .map(|w| Constraint::Length(*w as u16))
         .collect();
     frame.render_widget(Table::new(rows, constraints).header(header), area);
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use serde_json::json;
-
-    #[test]
-    fn cells_are_compact() {
-        assert_eq!(cell(&json!(null)), "–");
-        assert_eq!(cell(&json!(12)), "12");
-        assert_eq!(cell(&json!(0.123456)), "0.123");
-        assert_eq!(cell(&json!(12345.6)), "12346");
-        assert_eq!(cell(&json!("full")), "full");
-        assert_eq!(cell(&json!(true)), "true");
-        assert_eq!(cell(&json!(-1e-17)), "0");
-    }
 }
