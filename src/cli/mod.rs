@@ -45,8 +45,11 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// List the bird and study presets.
+    /// List the built-in studies (optimisation, scan, wake) and birds.
     Presets {
+        /// Only this kind of preset.
+        #[arg(long, value_enum)]
+        kind: Option<presets::PresetKind>,
         /// Print one JSON document.
         #[arg(long)]
         json: bool,
@@ -97,7 +100,7 @@ pub fn main() -> Start {
     let cli = Cli::parse();
     let result = match &cli.command {
         None | Some(Command::Tui) => return Start::Workbench,
-        Some(Command::Presets { json }) => presets::run(*json),
+        Some(Command::Presets { kind, json }) => presets::run(*kind, *json),
         Some(Command::Eval(args)) => eval::run(args),
         Some(Command::Run(args)) => run::run(args),
         Some(Command::Merge(args)) => merge::run(args),

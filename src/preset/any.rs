@@ -45,13 +45,28 @@ pub fn parse_overrides(
     Ok(overrides)
 }
 
+/// The names of every built-in study: optimisation studies, scans, wake studies.
+pub fn names() -> Vec<&'static str> {
+    [super::study::BUILT_IN, super::scan::BUILT_IN, super::wake::BUILT_IN]
+        .into_iter()
+        .flatten()
+        .map(|(name, _)| *name)
+        .collect()
+}
+
 /// Build the preset `name` of any kind with `bird` and `sets` applied in
-/// order; the result is validated as `wingbeat run` would.
+/// order; the result is validated as `wingbeat run` would. A name that is
+/// no built-in study of any kind and no file is refused with every
+/// built-in study and the closest names.
 pub fn build(
     name: &str,
     bird: Option<&str>,
     sets: &[String],
 ) -> Result<(AnyStudy, Vec<Override>), BuildError> {
+    let all = names();
+    if !all.contains(&name) && !std::path::Path::new(name).is_file() {
+        return Err(super::source::unknown("study", name, &all, "").into());
+    }
     Ok(match kind_of(name) {
         StudyKind::Scan => {
             let (s, o) = super::scan::build(name, bird, sets)?;

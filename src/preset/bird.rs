@@ -87,27 +87,37 @@ struct AllometricFile {
     mass_kg: f64,
 }
 
-/// A bird preset's name, description and where it comes from.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct BirdInfo {
-    /// Preset name.
+/// What `wingbeat presets` (and the workbench) list of a bird preset.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct BirdSummary {
+    /// Preset name (what `--bird` takes).
     pub name: String,
-    /// One-line description.
-    pub description: String,
-    /// `explicit` or `allometric`.
-    pub form: String,
+    /// The file's `kind`: `explicit`, `allometric` (and, once registered, `measured`).
+    pub kind: String,
+    /// Body mass m (kg).
+    pub mass_kg: f64,
+    /// Wing span, tip to tip (m): 2 l* for a bird given by its one-wing
+    /// parameters (the model's wings meet at the shoulder; no body width).
+    pub span_m: f64,
+    /// Where its numbers come from: the file's one-line description, which
+    /// names the species and the source.
+    pub source: String,
 }
 
-/// Name and description of every built-in bird.
-pub fn list() -> Vec<BirdInfo> {
+/// Every built-in bird as listed: its name, kind, mass, span and source.
+/// The one list of bird rows (`wingbeat presets`, `presets --json`).
+pub fn summaries() -> Vec<BirdSummary> {
     BUILT_IN
         .iter()
         .filter_map(|(name, text)| {
             let header = parse_header(text, name).ok()?;
-            Some(BirdInfo {
+            let bird = parse(text, name).ok()?;
+            Some(BirdSummary {
                 name: header.name,
-                description: header.description,
-                form: header.kind,
+                kind: header.kind,
+                mass_kg: bird.body_mass_kg,
+                span_m: 2.0 * bird.wing_length_m,
+                source: header.description,
             })
         })
         .collect()
@@ -232,7 +242,16 @@ mod tests {
             let bird = load(name).unwrap_or_else(|e| panic!("{name}: {e}"));
             assert_eq!(&bird.name, name);
         }
-        assert_eq!(list().len(), BUILT_IN.len());
+        assert_eq!(summaries().len(), BUILT_IN.len());
+    }
+
+    #[test]
+    fn the_pigeon_summary_is_thesis_table_1() {
+        let all = summaries();
+        let pigeon = all.iter().find(|b| b.name == "pigeon").unwrap();
+        assert_eq!(pigeon.mass_kg, 0.40);
+        assert!((pigeon.span_m - 0.64).abs() < 1e-12);
+        assert!(pigeon.source.contains("Table 1"), "{}", pigeon.source);
     }
 
     #[test]

@@ -11,14 +11,22 @@ use crate::study::error::{BirdError, ErrorKind, SetError};
 #[derive(Debug, thiserror::Error)]
 pub enum PresetError {
     /// No built-in preset of that name and no such file.
-    #[error("unknown {kind} `{name}`: not a built-in preset and no such file (built-in {kind}s: {available}; or give a path to a TOML file{hint})")]
+    #[error(
+        "unknown {kind} `{name}`: not a built-in preset and no such file{}; built-in {plural}: {}; \
+         or give a path to a TOML file{hint} (`wingbeat presets` lists them)",
+        did_you_mean(.closest), .available.join(", ")
+    )]
     Unknown {
         /// `bird` or `study`.
         kind: &'static str,
+        /// Its plural (`birds`, `studies`).
+        plural: &'static str,
         /// What the user asked for.
         name: String,
-        /// Comma-separated built-in names.
-        available: String,
+        /// The built-in names closest to it (edit distance), closest first.
+        closest: Vec<String>,
+        /// Every built-in name.
+        available: Vec<String>,
         /// Extra hint, may be empty.
         hint: String,
     },
@@ -70,6 +78,16 @@ pub enum PresetError {
         /// What the study refuses, with the key, the value and the range.
         source: Box<SetError>,
     },
+}
+
+/// ` (did you mean `a` or `b`?)`, or nothing.
+fn did_you_mean(closest: &[String]) -> String {
+    let quoted: Vec<String> = closest.iter().map(|c| format!("`{c}`")).collect();
+    match quoted.as_slice() {
+        [] => String::new(),
+        [one] => format!(" (did you mean {one}?)"),
+        [rest @ .., last] => format!(" (did you mean {} or {last}?)", rest.join(", ")),
+    }
 }
 
 impl PresetError {

@@ -30,16 +30,55 @@ pub fn load<T>(
         })?;
         return parse(&text, &path.display().to_string());
     }
-    Err(PresetError::Unknown {
+    let names: Vec<&str> = built_in.iter().map(|(n, _)| *n).collect();
+    Err(unknown(kind, spec, &names, hint))
+}
+
+/// [`PresetError::Unknown`] for `name` among the built-in `names` of
+/// `kind` (`bird`, `study`), with the closest names.
+pub fn unknown(kind: &'static str, name: &str, names: &[&str], hint: &str) -> PresetError {
+    PresetError::Unknown {
         kind,
-        name: spec.to_string(),
-        available: built_in
-            .iter()
-            .map(|(n, _)| *n)
-            .collect::<Vec<_>>()
-            .join(", "),
+        plural: plural(kind),
+        name: name.to_string(),
+        closest: closest(name, names),
+        available: names.iter().map(|n| n.to_string()).collect(),
         hint: hint.to_string(),
-    })
+    }
+}
+
+fn plural(kind: &str) -> &'static str {
+    match kind {
+        "bird" => "birds",
+        "scan" => "scans",
+        "wake study" => "wake studies",
+        _ => "studies",
+    }
+}
+
+/// Most names offered as "did you mean".
+const MOST_CLOSEST: usize = 3;
+
+/// The names within a small edit distance of `name` (Levenshtein, at most
+/// a third of its length and at least 2), or that contain it or it
+/// contains, closest first.
+pub fn closest(name: &str, names: &[&str]) -> Vec<String> {
+    let query = name.to_lowercase();
+    let limit = (query.chars().count() / 3).max(2);
+    let mut scored: Vec<(usize, &str)> = names
+        .iter()
+        .filter_map(|&n| {
+            let d = strsim::levenshtein(&query, &n.to_lowercase());
+            let within = d <= limit || (query.len() >= 3 && n.contains(query.as_str()));
+            within.then_some((d, n))
+        })
+        .collect();
+    scored.sort();
+    scored
+        .into_iter()
+        .take(MOST_CLOSEST)
+        .map(|(_, n)| n.to_string())
+        .collect()
 }
 
 /// True for a built-in name, or a TOML file whose top-level `kind` is `kind`.
