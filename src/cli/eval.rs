@@ -89,14 +89,14 @@ impl EvalArgs {
         match self.to_stdout() {
             0 => {}
             1 if !self.json => {}
-            1 => {
-                return Err(CliError::BadInput(
-                    "--json and an output to standard output (`-`) cannot share it; give one a file".into(),
-                ))
-            }
+            1 => return Err(CliError::BadInput(
+                "--json and an output to standard output (`-`) cannot share it; give one a file"
+                    .into(),
+            )),
             _ => {
                 return Err(CliError::BadInput(
-                    "--history - and --paths - cannot both go to standard output; give one a file".into(),
+                    "--history - and --paths - cannot both go to standard output; give one a file"
+                        .into(),
                 ))
             }
         }

@@ -27,7 +27,11 @@ pub fn sessions(json_output: bool) -> CliResult {
     } else {
         outln!(
             "{:<40} {:<20} {:<14} {:<12} {:>10}  created",
-            "session", "study", "bird", "status", "progress"
+            "session",
+            "study",
+            "bird",
+            "status",
+            "progress"
         )?;
         for s in &listing.sessions {
             let progress = s

@@ -39,6 +39,24 @@ pub struct SlurmArgs {
     /// compute nodes share (default: the sessions directory).
     #[arg(long, value_name = "DIR")]
     pub dir: Option<String>,
+    /// Account charged for both jobs (`#SBATCH --account`).
+    #[arg(long, value_name = "ACCOUNT")]
+    pub account: Option<String>,
+    /// Quality of service of both jobs (`#SBATCH --qos`).
+    #[arg(long, value_name = "QOS")]
+    pub qos: Option<String>,
+    /// Memory per node of both jobs, e.g. 4G (`#SBATCH --mem`).
+    #[arg(long, value_name = "SIZE")]
+    pub mem: Option<String>,
+    /// Node features both jobs need (`#SBATCH --constraint`).
+    #[arg(long, value_name = "FEATURES")]
+    pub constraint: Option<String>,
+    /// A further sbatch option for both jobs, e.g. --sbatch-arg=--gres=gpu:1; repeatable.
+    #[arg(long = "sbatch-arg", value_name = "OPTION", allow_hyphen_values = true)]
+    pub sbatch_arg: Vec<String>,
+    /// A shell line run before wingbeat in both scripts, e.g. --setup 'module load rust'; repeatable.
+    #[arg(long, value_name = "LINE", allow_hyphen_values = true)]
+    pub setup: Vec<String>,
     /// Submit both jobs with `sbatch` instead of printing the commands.
     #[arg(long)]
     pub submit: bool,
@@ -58,6 +76,12 @@ pub fn run(args: &SlurmArgs) -> CliResult {
         time: args.time.clone(),
         cpus_per_task: args.cpus_per_task,
         dir: args.dir.clone(),
+        account: args.account.clone(),
+        qos: args.qos.clone(),
+        mem: args.mem.clone(),
+        constraint: args.constraint.clone(),
+        sbatch_args: args.sbatch_arg.clone(),
+        setup: args.setup.clone(),
     }
     .plan()?;
     plan.write_scripts()?;

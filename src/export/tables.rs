@@ -156,7 +156,11 @@ pub fn table_text(t: &Table, width: usize) -> String {
         })
         .collect();
     let numeric: Vec<bool> = (0..t.columns.len())
-        .map(|c| t.rows.iter().all(|row| !row.get(c).is_some_and(|v| v.is_string())))
+        .map(|c| {
+            t.rows
+                .iter()
+                .all(|row| !row.get(c).is_some_and(|v| v.is_string()))
+        })
         .collect();
     let blocks = column_blocks(&widths, width);
     let mut out = format!("{} — {} ({} rows)\n", t.name, t.description, t.rows.len());
@@ -230,7 +234,13 @@ mod tests {
             rows: (0..rows)
                 .map(|r| {
                     (0..columns)
-                        .map(|c| if c == 0 { json!(format!("row{r}")) } else { json!(r as f64 * 1.5 + c as f64) })
+                        .map(|c| {
+                            if c == 0 {
+                                json!(format!("row{r}"))
+                            } else {
+                                json!(r as f64 * 1.5 + c as f64)
+                            }
+                        })
                         .collect()
                 })
                 .collect(),
@@ -266,7 +276,10 @@ mod tests {
         for line in text.lines().skip(1) {
             assert!(line.chars().count() <= 60, "{line:?}");
         }
-        let headers: Vec<&str> = text.lines().filter(|l| l.starts_with("column_0_m")).collect();
+        let headers: Vec<&str> = text
+            .lines()
+            .filter(|l| l.starts_with("column_0_m"))
+            .collect();
         assert!(headers.len() >= 3, "{text}");
         for c in 0..12 {
             assert!(text.contains(&format!("column_{c}_m")), "{c}: {text}");

@@ -284,6 +284,28 @@ pub enum SlurmError {
          (see `sinfo`)"
     )]
     Partition(String),
+    /// A value for a script holds a control character.
+    #[error(
+        "{what} \"{value}\": holds a control character (a newline, tab or escape); a value \
+         written into a SLURM script must be one line of printable text"
+    )]
+    ControlCharacter {
+        /// The flag or what the value is.
+        what: String,
+        /// The value, escaped.
+        value: String,
+    },
+    /// `--mem` is not an amount of memory.
+    #[error(
+        "--mem {0:?}: expected a whole number with an optional unit K, M, G or T, e.g. --mem 4G"
+    )]
+    Mem(String),
+    /// `--sbatch-arg` is not an option.
+    #[error(
+        "--sbatch-arg {0:?}: expected one sbatch option starting with `-`, e.g. \
+         --sbatch-arg=--gres=gpu:1"
+    )]
+    SbatchArg(String),
     /// `--dir` cannot hold the sessions.
     #[error("--dir {}: {reason}", .path.display())]
     Dir {

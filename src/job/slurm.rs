@@ -8,6 +8,17 @@
 //! session by absolute path, so they run on any compute node that shares
 //! the filesystem. A requeued task resumes its session instead of starting
 //! over.
+//!
+//! **Nothing the user gives can inject a command.** Every value written
+//! into a script — the directory, the study and bird files, every `--set`,
+//! the `#SBATCH` options, the `--setup` lines — is refused when it holds a
+//! control character (a newline above all: one value, one line), and
+//! quoted for whoever reads it otherwise: single quotes for bash
+//! ([`sh_quote`]), double quotes with backslash escapes for sbatch's own
+//! reading of `#SBATCH` lines ([`sbatch_quote`], which also doubles `%` in
+//! file names, sbatch's pattern character). `--setup` lines are the user's
+//! own shell (`module load rust`) and are written verbatim, one line each,
+//! before wingbeat runs in both scripts.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -38,6 +49,51 @@ pub struct SlurmRequest {
     pub cpus_per_task: usize,
     /// Directory of the sessions (default: the sessions directory).
     pub dir: Option<String>,
+    /// `--account`: the account charged for both jobs.
+    pub account: Option<String>,
+    /// `--qos`: the quality of service of both jobs.
+    pub qos: Option<String>,
+    /// `--mem`: memory per node of both jobs (`4G`, `4000M`, …).
+    pub mem: Option<String>,
+    /// `--constraint`: node features both jobs need.
+    pub constraint: Option<String>,
+    /// `--sbatch-arg`: further `sbatch` options, one `#SBATCH` line each.
+    pub sbatch_args: Vec<String>,
+    /// `--setup`: shell lines run before wingbeat in both scripts.
+    pub setup: Vec<String>,
+}
+
+/// Refuses a value for a script that holds a control character (a
+/// newline, a tab, an escape): it could end the line it is written on.
+pub fn check_line(what: &str, value: &str) -> std::result::Result<(), SlurmError> {
+    if value.chars().any(char::is_control) {
+        return Err(SlurmError::ControlCharacter {
+            what: what.to_string(),
+            value: value.escape_debug().to_string(),
+        });
+    }
+    Ok(())
+}
+
+/// Checks `--mem`: a whole number with an optional unit K, M, G or T.
+fn check_mem(text: &str) -> std::result::Result<(), SlurmError> {
+    let digits = text.trim_end_matches(['K', 'M', 'G', 'T', 'k', 'm', 'g', 't']);
+    let unit_len = text.len() - digits.len();
+    let ok = !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) && unit_len <= 1;
+    if ok {
+        Ok(())
+    } else {
+        Err(SlurmError::Mem(text.to_string()))
+    }
+}
+
+/// Checks an `--sbatch-arg`: one option (`--gres=gpu:1`, `-C x`), on one line.
+fn check_sbatch_arg(arg: &str) -> std::result::Result<(), SlurmError> {
+    check_line("--sbatch-arg", arg)?;
+    if !arg.starts_with('-') {
+        return Err(SlurmError::SbatchArg(arg.to_string()));
+    }
+    Ok(())
 }
 
 /// The most shards a search of `units` search units splits into: one unit
@@ -93,6 +149,9 @@ fn absolute_if_file(name: &str) -> String {
     name.to_string()
 }
 
+/// The directory of the sessions, created and made absolute; a path that
+/// is not UTF-8 or holds a control character or a `\` is refused before
+/// anything is created.
 fn session_dir(dir: Option<&str>) -> Result<PathBuf> {
     let dir = match dir {
         Some(d) => PathBuf::from(d),
@@ -102,13 +161,22 @@ fn session_dir(dir: Option<&str>) -> Result<PathBuf> {
         path: path.to_path_buf(),
         reason,
     };
+    // sbatch reads a `\` in `--output` as "expand no %a pattern here".
+    let check = |dir: &Path| -> Result<()> {
+        let text = dir
+            .to_str()
+            .ok_or_else(|| refuse(dir, "the path is not UTF-8 text".into()))?;
+        check_line("--dir", text)?;
+        if text.contains('\\') {
+            let why = "the path must not contain `\\` (SLURM's log file names treat it specially)";
+            return Err(refuse(dir, why.into()).into());
+        }
+        Ok(())
+    };
+    check(&dir)?;
     std::fs::create_dir_all(&dir).map_err(|e| refuse(&dir, format!("cannot create it: {e}")))?;
     let dir = std::fs::canonicalize(&dir).map_err(|e| refuse(&dir, e.to_string()))?;
-    if dir.display().to_string().contains(['"', '$', '`', '\\']) {
-        let why =
-            "the path must not contain `\"`, `$`, a backquote or `\\` (it goes into shell scripts)";
-        return Err(refuse(&dir, why.into()).into());
-    }
+    check(&dir)?;
     Ok(dir)
 }
 
@@ -123,11 +191,18 @@ fn script_sets(bird: Option<&str>, given: &[String]) -> Vec<String> {
 impl SlurmRequest {
     /// The plan, after checking every argument.
     pub fn plan(&self) -> Result<ArrayPlan> {
+        self.check_lines()?;
         if let Some(t) = &self.time {
             check_time(t)?;
         }
         if let Some(p) = &self.partition {
             check_partition(p)?;
+        }
+        if let Some(m) = &self.mem {
+            check_mem(m)?;
+        }
+        for a in &self.sbatch_args {
+            check_sbatch_arg(a)?;
         }
         if !(1..=1024).contains(&self.cpus_per_task) {
             return Err(JobError::OutOfRange {
@@ -149,6 +224,7 @@ impl SlurmRequest {
                 _ => s.clone(),
             })
             .collect();
+        check_line("the study file", &study)?;
         let (any, _) = crate::preset::any::build(&study, bird.as_deref(), &given)?;
         let AnyStudy::Optimise(spec) = any else {
             return Err(SlurmError::NotOptimisation(self.study.clone()).into());
@@ -167,17 +243,71 @@ impl SlurmRequest {
         let exe = std::env::current_exe()
             .and_then(std::fs::canonicalize)
             .map_err(|e| JobError::System(format!("cannot find the wingbeat executable: {e}")))?;
+        check_line("the wingbeat executable's path", &path_str(&exe))?;
+        let sets = script_sets(bird.as_deref(), &given);
+        for s in &sets {
+            check_line("--set", s)?;
+        }
         Ok(ArrayPlan {
             exe,
             study,
-            sets: script_sets(bird.as_deref(), &given),
+            sets,
             shards: self.shards,
-            partition: self.partition.clone(),
-            time: self.time.clone(),
+            options: self.options(),
+            setup: self.setup.clone(),
             cpus_per_task: self.cpus_per_task,
             dir: session_dir(self.dir.as_deref())?,
             base: session::fresh_session_id(&spec.name),
         })
+    }
+}
+
+impl SlurmRequest {
+    /// Every value given for the scripts is one line.
+    fn check_lines(&self) -> std::result::Result<(), SlurmError> {
+        let named = [
+            ("--study", Some(&self.study)),
+            ("--bird", self.bird.as_ref()),
+            ("--partition", self.partition.as_ref()),
+            ("--time", self.time.as_ref()),
+            ("--account", self.account.as_ref()),
+            ("--qos", self.qos.as_ref()),
+            ("--mem", self.mem.as_ref()),
+            ("--constraint", self.constraint.as_ref()),
+        ];
+        for (what, value) in named {
+            if let Some(v) = value {
+                check_line(what, v)?;
+            }
+        }
+        for line in &self.setup {
+            check_line("--setup", line)?;
+        }
+        for set in &self.sets {
+            check_line("--set", set)?;
+        }
+        Ok(())
+    }
+
+    /// The `#SBATCH` options of both jobs (after the job name and CPUs),
+    /// unquoted: the partition, time, account, QOS, memory and
+    /// constraint, then every `--sbatch-arg` in order (so they can
+    /// override the others).
+    fn options(&self) -> Vec<String> {
+        let named = [
+            ("partition", &self.partition),
+            ("time", &self.time),
+            ("account", &self.account),
+            ("qos", &self.qos),
+            ("mem", &self.mem),
+            ("constraint", &self.constraint),
+        ];
+        let mut options: Vec<String> = named
+            .into_iter()
+            .filter_map(|(flag, v)| v.as_ref().map(|v| format!("--{flag}={v}")))
+            .collect();
+        options.extend(self.sbatch_args.iter().cloned());
+        options
     }
 }
 
@@ -192,10 +322,12 @@ pub struct ArrayPlan {
     pub sets: Vec<String>,
     /// Number of shards (array tasks).
     pub shards: usize,
-    /// `#SBATCH --partition`, if given.
-    pub partition: Option<String>,
-    /// `#SBATCH --time`, if given.
-    pub time: Option<String>,
+    /// The `#SBATCH` options of both jobs beyond the job name, CPUs,
+    /// array and log (`--partition=…`, `--account=…`, `--sbatch-arg`s),
+    /// each one line of printable text, quoted when written.
+    pub options: Vec<String>,
+    /// Shell lines run before wingbeat in both scripts (`--setup`).
+    pub setup: Vec<String>,
     /// `#SBATCH --cpus-per-task` of every task and of the merge job.
     pub cpus_per_task: usize,
     /// Directory holding the shard sessions and the merged session.
@@ -207,6 +339,41 @@ pub struct ArrayPlan {
 /// Single-quote `text` for a POSIX shell.
 pub fn sh_quote(text: &str) -> String {
     format!("'{}'", text.replace('\'', r"'\''"))
+}
+
+/// Quote one argument of an `#SBATCH` line as sbatch reads it (not a
+/// shell): in double quotes, with `\\` and `"` escaped by a backslash, so
+/// spaces, `#` and quotes stay in the argument.
+pub fn sbatch_quote(text: &str) -> String {
+    format!("\"{}\"", text.replace('\\', "\\\\").replace('"', "\\\""))
+}
+
+/// An `#SBATCH` option line: the option's name bare when it is plain
+/// (`--gres`, `-C`), then its value quoted — after `=` (`--gres=gpu:1`) or
+/// as a separate argument (`-C x`); anything else is quoted whole.
+fn sbatch_line(option: &str) -> String {
+    let plain = |name: &str| {
+        name.starts_with('-')
+            && name
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_')
+    };
+    if let Some((name, value)) = option.split_once('=').filter(|(n, _)| plain(n)) {
+        return format!("#SBATCH {name}={}", sbatch_quote(value));
+    }
+    if let Some((name, value)) = option.split_once(' ').filter(|(n, _)| plain(n)) {
+        return format!("#SBATCH {name} {}", sbatch_quote(value.trim_start()));
+    }
+    if plain(option) {
+        return format!("#SBATCH {option}");
+    }
+    format!("#SBATCH {}", sbatch_quote(option))
+}
+
+/// A directory for sbatch's `--output`, whose `%` starts a pattern (`%a`
+/// is the task): a literal `%` is written `%%`.
+fn sbatch_file_name(path: &Path) -> String {
+    path_str(path).replace('%', "%%")
 }
 
 fn path_str(p: &Path) -> String {
@@ -248,6 +415,9 @@ impl ArrayPlan {
         self.script_dir().join("logs")
     }
 
+    /// The `#SBATCH` lines, `set -euo pipefail`, the `--setup` lines and
+    /// the variables both scripts use. The study in the comment cannot end
+    /// the comment: it holds no newline ([`check_line`]).
     fn header(&self, job: &str, log: &str, extra: &[String]) -> String {
         let mut lines = vec![
             "#!/bin/bash".to_string(),
@@ -259,17 +429,16 @@ impl ArrayPlan {
         ];
         lines.extend(extra.iter().cloned());
         lines.push(format!("#SBATCH --cpus-per-task={}", self.cpus_per_task));
-        if let Some(t) = &self.time {
-            lines.push(format!("#SBATCH --time={t}"));
-        }
-        if let Some(p) = &self.partition {
-            lines.push(format!("#SBATCH --partition={p}"));
-        }
         lines.push(format!(
             "#SBATCH --output={}",
-            path_str(&self.log_dir().join(log))
+            sbatch_quote(&format!("{}/{log}", sbatch_file_name(&self.log_dir())))
         ));
+        lines.extend(self.options.iter().map(|o| sbatch_line(o)));
         lines.push("set -euo pipefail".into());
+        if !self.setup.is_empty() {
+            lines.push("# --setup: the environment wingbeat runs in".into());
+            lines.extend(self.setup.iter().cloned());
+        }
         lines.push(format!("WINGBEAT={}", sh_quote(&path_str(&self.exe))));
         lines.push(format!("STUDY={}", sh_quote(&self.study)));
         lines.push(format!(
@@ -287,15 +456,21 @@ impl ArrayPlan {
             .iter()
             .map(|s| format!(" --set {}", sh_quote(s)))
             .collect();
+        // DIR/BASE-shard, the task id, ofN: quoted apart so only the id expands.
+        let marker = "\u{0}";
+        let name = self.shard_name(marker);
+        let (before, after) = name
+            .split_once(marker)
+            .expect("the shard name holds the index");
         let session = format!(
-            "{}/{}",
-            path_str(&self.dir),
-            self.shard_name("${SLURM_ARRAY_TASK_ID}")
+            "{}\"${{SLURM_ARRAY_TASK_ID}}\"{}",
+            sh_quote(&format!("{}/{before}", path_str(&self.dir))),
+            sh_quote(after)
         );
         let array = format!("#SBATCH --array=0-{}", self.shards - 1);
         self.header("shards", "shard-%a.out", &[array])
             + &format!(
-                "SESSION=\"{session}\"\n\
+                "SESSION={session}\n\
                  if [ -f \"$SESSION/manifest.json\" ]; then\n  \
                  exec \"$WINGBEAT\" run \"$STUDY\" --resume --session \"$SESSION\" --threads \"$THREADS\"\n\
                  fi\n\
@@ -419,6 +594,15 @@ mod tests {
         assert_eq!(parse_job_id("1234\n").as_deref(), Some("1234"));
         assert_eq!(parse_job_id("1234;cluster\n").as_deref(), Some("1234"));
         assert_eq!(parse_job_id("Submitted batch job 1"), None);
+    }
+
+    #[test]
+    fn sbatch_option_lines_keep_each_value_one_argument() {
+        assert_eq!(sbatch_line("--gres=gpu:1"), "#SBATCH --gres=\"gpu:1\"");
+        assert_eq!(sbatch_line("-C x y"), "#SBATCH -C \"x y\"");
+        assert_eq!(sbatch_line("--exclusive"), "#SBATCH --exclusive");
+        assert_eq!(sbatch_line("--a\"b"), "#SBATCH \"--a\\\"b\"");
+        assert_eq!(sbatch_quote(r"a\b"), r#""a\\b""#);
     }
 
     #[test]

@@ -47,11 +47,15 @@ pub fn parse_overrides(
 
 /// The names of every built-in study: optimisation studies, scans, wake studies.
 pub fn names() -> Vec<&'static str> {
-    [super::study::BUILT_IN, super::scan::BUILT_IN, super::wake::BUILT_IN]
-        .into_iter()
-        .flatten()
-        .map(|(name, _)| *name)
-        .collect()
+    [
+        super::study::BUILT_IN,
+        super::scan::BUILT_IN,
+        super::wake::BUILT_IN,
+    ]
+    .into_iter()
+    .flatten()
+    .map(|(name, _)| *name)
+    .collect()
 }
 
 /// Build the preset `name` of any kind with `bird` and `sets` applied in

@@ -264,11 +264,9 @@ fn create_file(given: &Path, target: &Path, bytes: &[u8], force: bool) -> Result
     let tmp = temporary_copy(target, bytes)?;
     let placed = match fs::hard_link(&tmp, target) {
         Ok(()) => Ok(()),
-        Err(e) if e.kind() == io::ErrorKind::AlreadyExists && !force => {
-            Err(OutputError::Exists {
-                path: target.to_path_buf(),
-            })
-        }
+        Err(e) if e.kind() == io::ErrorKind::AlreadyExists && !force => Err(OutputError::Exists {
+            path: target.to_path_buf(),
+        }),
         Err(_) => fs::rename(&tmp, target).map_err(|e| OutputError::write(target, e)),
     };
     let _ = fs::remove_file(&tmp);
@@ -325,10 +323,16 @@ mod tests {
         std::os::unix::fs::symlink("target.csv", &link).unwrap();
         // A dangling link: the file it names is created.
         write_path(&link, b"one", false).unwrap();
-        assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert!(fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
         assert_eq!(fs::read(&target).unwrap(), b"one");
         write_path(&link, b"two", true).unwrap();
-        assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert!(fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
         assert_eq!(fs::read(&target).unwrap(), b"two");
     }
 
@@ -348,14 +352,20 @@ mod tests {
         ));
         let missing = dir.path().join("no/such/dir/file.csv");
         let e = write_path(&missing, b"x", false).unwrap_err();
-        assert!(e.is_bad_input() && e.to_string().contains("does not exist"), "{e}");
+        assert!(
+            e.is_bad_input() && e.to_string().contains("does not exist"),
+            "{e}"
+        );
     }
 
     #[test]
     fn a_device_is_written_through() {
         use std::os::unix::fs::FileTypeExt;
         write_path(Path::new("/dev/null"), b"x", false).unwrap();
-        assert!(fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+        assert!(fs::metadata("/dev/null")
+            .unwrap()
+            .file_type()
+            .is_char_device());
         let e = write_path(Path::new("/dev/full"), b"x", false).unwrap_err();
         assert!(!e.is_bad_input(), "{e}");
     }

@@ -11,8 +11,8 @@ use ratatui::widgets::{Block, Borders, Paragraph, Row, Table, Wrap};
 use ratatui::Frame;
 
 use super::ResultsScreen;
-use crate::study::results::{StudyResults, Table as TableData};
 use crate::export::tables::{cell_text as cell, statements};
+use crate::study::results::{StudyResults, Table as TableData};
 use crate::tui::fmt::truncate;
 use crate::tui::theme::Theme;
 
