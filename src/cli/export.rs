@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use super::error::{CliError, CliResult};
 use super::output::{check_user_output, report_written, write_user_output};
+use crate::export::document::{sidecar_bytes, sidecar_path, ExportInfo};
 use crate::export::{self, tables, ExportError, Format, FrameChoice, PictureOptions, What};
 use crate::job::histories::stored_or_replayed;
 use crate::session::{self, names, Session};
@@ -64,10 +65,17 @@ enum Destination {
 }
 
 impl Destination {
-    fn write(&self, bytes: &[u8], force: bool) -> CliResult {
+    /// Writes the export, then (unless it went to standard output) its
+    /// sidecar `PATH.meta.json` carrying `sidecar`'s info
+    /// (docs/formats.md), then reports the export's path.
+    fn write(&self, bytes: &[u8], sidecar: Option<&ExportInfo>, force: bool) -> CliResult {
         match self {
             Destination::Given(path) => {
                 write_user_output(path, bytes, force)?;
+                if let Some(info) = sidecar.filter(|_| path.as_os_str() != "-") {
+                    let meta = sidecar_bytes(info, path)?;
+                    write_user_output(&sidecar_path(path), &meta, force)?;
+                }
                 report_written(path)
             }
             Destination::Default(path) => {
@@ -75,28 +83,37 @@ impl Destination {
                     create_dir(dir)?;
                 }
                 session::write_atomic(path, bytes)?;
+                if let Some(info) = sidecar {
+                    session::write_atomic(&sidecar_path(path), &sidecar_bytes(info, path)?)?;
+                }
                 outln!("{}", path.display())
             }
         }
     }
 }
 
-/// Writes the study's tables: one CSV file each (into a directory; one
-/// table to standard output with `--out -`), or one JSON file.
+/// Writes the study's tables: one CSV file each with its sidecar (into a
+/// directory; one table to standard output with `--out -`), or one JSON
+/// file.
 fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliResult {
     let tables = tables::select(results, args.table.as_deref())?;
     let default_dir = s.path().join(names::EXPORTS_DIR);
+    let info = ExportInfo::new(s, results, What::Tables, args.format, None);
     match args.format {
         Format::Json => {
             let to = match &args.out {
                 Some(p) => Destination::Given(p.clone()),
                 None => Destination::Default(default_dir.join("tables.json")),
             };
-            to.write(&tables::tables_json(&tables)?, args.force)
+            to.write(&tables::tables_json(&tables, &info)?, None, args.force)
         }
         Format::Csv => match &args.out {
             Some(out) if out.as_os_str() == "-" => match tables.as_slice() {
-                [one] => Destination::Given(out.clone()).write(&tables::table_csv(one)?, args.force),
+                [one] => Destination::Given(out.clone()).write(
+                    &tables::table_csv(one)?,
+                    None,
+                    args.force,
+                ),
                 _ => Err(CliError::BadInput(format!(
                     "--out - writes one CSV table: give --table NAME (this session's tables: {}) or --format json",
                     tables.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(", ")
@@ -111,7 +128,11 @@ fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliR
                         Some(_) => Destination::Given(path),
                         None => Destination::Default(path),
                     };
-                    to.write(&tables::table_csv(t)?, args.force)?;
+                    let info = ExportInfo {
+                        table: Some(t.name.clone()),
+                        ..info.clone()
+                    };
+                    to.write(&tables::table_csv(t)?, Some(&info), args.force)?;
                 }
                 Ok(())
             }
@@ -166,5 +187,6 @@ pub fn run(args: &ExportArgs) -> CliResult {
             args.format.extension()
         ))),
     };
-    to.write(&rendered.bytes, args.force)
+    let sidecar = rendered.sidecar.then_some(&rendered.info);
+    to.write(&rendered.bytes, sidecar, args.force)
 }

@@ -36,6 +36,13 @@ pub fn print_json(value: &serde_json::Value) -> CliResult {
     Ok(writer::write_stdout(&bytes)?)
 }
 
+/// Print one document (any serialisable value) as JSON on stdout.
+pub fn print_document(document: &impl serde::Serialize) -> CliResult {
+    let value = serde_json::to_value(document)
+        .map_err(|e| CliError::Failure(format!("cannot serialise the document: {e}")))?;
+    print_json(&value)
+}
+
 /// Write `bytes` to the output the user named (`-` is standard output);
 /// an existing regular file is overwritten only with `force`.
 pub fn write_user_output(path: &Path, bytes: &[u8], force: bool) -> CliResult {

@@ -5,10 +5,9 @@
 //! [`preset::any::list`], the birds from [`preset::bird::summaries`].
 
 use clap::ValueEnum;
-use serde_json::json;
 
 use super::error::CliResult;
-use super::output::print_json;
+use super::output::print_document;
 use crate::preset;
 use crate::preset::bird::BirdSummary;
 use crate::study::StudyKind;
@@ -37,8 +36,20 @@ impl PresetKind {
     }
 }
 
-/// One row of the preset listing (`presets --json`).
-#[derive(Debug, Clone, serde::Serialize)]
+/// Version of the `presets --json` document.
+pub const PRESETS_SCHEMA_VERSION: u32 = 1;
+
+/// The document of `wingbeat presets --json` (docs/formats.md#presets-json).
+#[derive(Debug, Clone, serde::Serialize, schemars::JsonSchema)]
+pub struct PresetsDocument {
+    /// [`PRESETS_SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// Every listed preset.
+    pub presets: Vec<PresetRow>,
+}
+
+/// One row of the preset listing.
+#[derive(Debug, Clone, serde::Serialize, schemars::JsonSchema)]
 pub struct PresetRow {
     /// Preset name (what `--bird` or `wingbeat run` takes).
     pub name: String,
@@ -58,7 +69,7 @@ pub struct PresetRow {
 }
 
 /// A bird row's own keys.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, schemars::JsonSchema)]
 pub struct BirdFacts {
     /// The bird file's kind: `explicit`, `allometric`, `measured`.
     pub bird_kind: String,
@@ -126,7 +137,10 @@ fn section_of(r: &PresetRow) -> &str {
 pub fn run(kind: Option<PresetKind>, json_output: bool) -> CliResult {
     let rows = rows(kind);
     if json_output {
-        return print_json(&json!({ "presets": rows }));
+        return print_document(&PresetsDocument {
+            schema_version: PRESETS_SCHEMA_VERSION,
+            presets: rows,
+        });
     }
     let widest = |f: &dyn Fn(&PresetRow) -> usize| rows.iter().map(f).max().unwrap_or(0);
     let width = widest(&|r| r.name.chars().count());

@@ -6,6 +6,7 @@
 //! statements (the workbench's tables view draws the same cells and
 //! statements).
 
+use super::document::{ExportInfo, TablesDocument, EXPORT_SCHEMA_VERSION};
 use super::{pretty, ExportError};
 use crate::study::results::{StudyResults, Table};
 
@@ -42,8 +43,12 @@ pub fn table_csv(t: &Table) -> Result<Vec<u8>, ExportError> {
 }
 
 /// Tables as one JSON document `{"tables": [...]}`.
-pub fn tables_json(tables: &[&Table]) -> Result<Vec<u8>, ExportError> {
-    pretty(&serde_json::json!({ "tables": tables }))
+pub fn tables_json(tables: &[&Table], info: &ExportInfo) -> Result<Vec<u8>, ExportError> {
+    pretty(&serde_json::to_value(TablesDocument {
+        schema_version: EXPORT_SCHEMA_VERSION,
+        info: info.clone(),
+        tables: tables.iter().map(|t| (*t).clone()).collect(),
+    })?)
 }
 
 /// One checked statement of a study's summary (`summary.result.statements`

@@ -5,7 +5,9 @@
 //! written with the output writer of `wingbeat export`
 //! ([`session::output::write_path`]: a link is followed, a FIFO or device
 //! written through, a regular file replaced atomically — the dialog shows
-//! the path it will write, so writing it is the user's confirmation). Kinematics and forces are the
+//! the path it will write, so writing it is the user's confirmation), a CSV
+//! or VTK file with its sidecar `FILE.meta.json` as `wingbeat export`
+//! writes it. Kinematics and forces are the
 //! time histories the run stored in the session (`histories-ID.json`);
 //! nothing here evaluates the model, and a session without stored
 //! histories says so (`wingbeat export` replays them).
@@ -222,9 +224,7 @@ impl ExportDialog {
             solution,
             pictures: PictureOptions::default(),
         };
-        let bytes = export::render(&source, &request)
-            .map_err(|e| e.to_string())?
-            .bytes;
+        let rendered = export::render(&source, &request).map_err(|e| e.to_string())?;
         let path = PathBuf::from(self.path.trim());
         if path.as_os_str().is_empty() {
             return Err("the path is empty (Ctrl-U restores the default)".into());
@@ -238,7 +238,9 @@ impl ExportDialog {
             std::fs::create_dir_all(dir)
                 .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         }
-        session::output::write_path(&path, &bytes, true).map_err(|e| e.to_string())?;
+        for (file, bytes) in rendered.files(&path).map_err(|e| e.to_string())? {
+            session::output::write_path(&file, &bytes, true).map_err(|e| e.to_string())?;
+        }
         Ok(path)
     }
 
