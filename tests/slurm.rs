@@ -1,7 +1,9 @@
 //! Against a real SLURM: `wingbeat slurm … --submit` runs the shards as a
 //! job array and the merge after it, and the merged session equals an
 //! unsharded run. Needs `sinfo`/`sbatch` and a cluster that takes jobs
-//! (`.ci/slurm-up` starts a single-node one). Without SLURM the test says
+//! (`.ci/slurm-up` starts a single-node one). The scripts are written into
+//! a directory with a space, a quote, `%` and `#`, with `--account`,
+//! `--sbatch-arg` and `--setup`, so the real sbatch reads the quoting. Without SLURM the test says
 //! so loudly and passes — unless `WINGBEAT_REQUIRE_SLURM=1` (set by
 //! `.ci/run`), when it fails.
 
@@ -80,15 +82,32 @@ fn a_job_array_of_shards_and_its_merge_equal_the_unsharded_run() {
     for s in STUDY {
         args.extend(["--set".to_string(), s.to_string()]);
     }
-    let dir = h.join("cluster");
+    // A directory sbatch and bash must both read quoted (issue 18 item 1),
+    // an account, a further option and a set-up line run in every job.
+    let dir = h.join("clus ter 'q' %a #1");
+    let setup_log = h.join("setup.log");
     args.extend(
         [
-            "--shards", "4", "--time", "00:05:00", "--submit", "--json", "--dir",
+            "--shards",
+            "4",
+            "--time",
+            "00:05:00",
+            "--account",
+            "wingbeat-test",
+            "--sbatch-arg=--comment=wingbeat test # 1",
+            "--submit",
+            "--json",
+            "--dir",
         ]
         .iter()
         .map(|s| s.to_string()),
     );
     args.push(dir.display().to_string());
+    args.push("--setup".into());
+    args.push(format!(
+        "echo \"setup ${{SLURM_ARRAY_TASK_ID:-merge}}\" >> '{}'",
+        setup_log.display()
+    ));
     let submitted = json(&wingbeat(&h, &args));
     let array = submitted["array_job"]
         .as_str()
@@ -118,6 +137,22 @@ fn a_job_array_of_shards_and_its_merge_equal_the_unsharded_run() {
     );
     let m = manifest(&merged);
     assert_eq!(m["status"], "finished", "{m}");
+    let mut setup: Vec<String> = std::fs::read_to_string(&setup_log)
+        .unwrap_or_default()
+        .lines()
+        .map(str::to_string)
+        .collect();
+    setup.sort();
+    assert_eq!(
+        setup,
+        ["setup 0", "setup 1", "setup 2", "setup 3", "setup merge"],
+        "the --setup line runs in every task and the merge"
+    );
+    assert!(
+        log_dir.join("merge.out").is_file(),
+        "sbatch wrote the merge log into the quoted log directory {}",
+        log_dir.display()
+    );
     assert_eq!(m["merged_from"].as_array().unwrap().len(), 4);
     for shard in submitted["shard_sessions"].as_array().unwrap() {
         let s = manifest(Path::new(shard.as_str().unwrap()));

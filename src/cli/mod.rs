@@ -20,6 +20,9 @@ pub mod bench;
 pub mod error;
 pub mod eval;
 pub mod export;
+pub mod keys;
+pub mod manage;
+pub mod manual;
 pub mod merge;
 pub mod output;
 pub mod presets;
@@ -85,6 +88,18 @@ pub enum Command {
     },
     /// Export solutions or a solution's time histories from a session.
     Export(export::ExportArgs),
+    /// Stop the worker of running sessions (SIGTERM; waits for `cancelled`; checkpoints are kept).
+    Cancel(manage::CancelArgs),
+    /// Delete sessions (asks first unless --yes; refuses a running one unless --force).
+    Rm(manage::RmArgs),
+    /// Print a shell completion script: `wingbeat completions bash > ~/.local/share/bash-completion/completions/wingbeat`.
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print the manual page, or write one page per command with --out DIR.
+    Man(manual::ManArgs),
     /// Measure the speed of the model on this machine.
     Bench(bench::BenchArgs),
     /// Open the terminal workbench (the default without a subcommand).
@@ -115,6 +130,10 @@ pub fn main() -> Start {
         Some(Command::Sessions { json }) => show::sessions(*json),
         Some(Command::Show { session, json }) => show::show(session, *json),
         Some(Command::Export(args)) => export::run(args),
+        Some(Command::Cancel(args)) => manage::cancel(args),
+        Some(Command::Rm(args)) => manage::rm(args),
+        Some(Command::Completions { shell }) => manual::completions(*shell),
+        Some(Command::Man(args)) => manual::man(args),
         Some(Command::Bench(args)) => bench::run(args),
     };
     Start::Exit(exit_code(result))

@@ -21,7 +21,7 @@ pub struct RunArgs {
     /// Bird: preset name, TOML file or `mass:KG` (same as `--set bird=…`).
     #[arg(long)]
     pub bird: Option<String>,
-    /// Override a study setting, e.g. `--set speeds=0:24:4`; repeatable. See the README for the keys.
+    /// Override a study setting, e.g. `--set speeds=0:24:4`; repeatable. `--list-keys` lists the keys.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// Session directory (created; or, with --resume, the session to finish: path or id).
@@ -48,6 +48,9 @@ pub struct RunArgs {
     /// Compute only shard I of N of the search (0 ≤ I < N), for `wingbeat merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
+    /// List the study's `--set` keys (meaning, unit, range, the study's value) and exit.
+    #[arg(long)]
+    pub list_keys: bool,
     /// Internal: this process is the detached worker.
     #[arg(long, hide = true)]
     pub worker: bool,
@@ -73,6 +76,9 @@ impl RunArgs {
 
 /// Run `wingbeat run`.
 pub fn run(args: &RunArgs) -> CliResult {
+    if args.list_keys {
+        return super::keys::list(&args.study, args.bird.as_deref(), &args.set, args.json);
+    }
     match crate::job::run(&args.request(), &StderrObserver::default())? {
         Outcome::Results(results) => output(&results, args.json),
         Outcome::Shard(done) => shard_done(&done, args.json),

@@ -14,19 +14,17 @@ pub enum PresetError {
     #[error(
         "unknown {kind} `{name}`: not a built-in preset and no such file{}; built-in {plural}: {}; \
          or give a path to a TOML file{hint} (`wingbeat presets` lists them)",
-        did_you_mean(.closest), .available.join(", ")
+        did_you_mean(.closest), .available.join(", "), plural = super::source::plural(.kind)
     )]
     Unknown {
         /// `bird` or `study`.
         kind: &'static str,
-        /// Its plural (`birds`, `studies`).
-        plural: &'static str,
         /// What the user asked for.
         name: String,
         /// The built-in names closest to it (edit distance), closest first.
-        closest: Vec<String>,
+        closest: Box<[String]>,
         /// Every built-in name.
-        available: Vec<String>,
+        available: Box<[String]>,
         /// Extra hint, may be empty.
         hint: String,
     },

@@ -128,15 +128,15 @@ pub fn find(
 pub fn unknown(kind: &'static str, name: &str, names: &[&str], hint: &str) -> PresetError {
     PresetError::Unknown {
         kind,
-        plural: plural(kind),
         name: name.to_string(),
-        closest: closest(name, names),
+        closest: closest(name, names).into_boxed_slice(),
         available: names.iter().map(|n| n.to_string()).collect(),
         hint: hint.to_string(),
     }
 }
 
-fn plural(kind: &str) -> &'static str {
+/// The plural of a preset kind (`birds`, `studies`).
+pub(crate) fn plural(kind: &str) -> &'static str {
     match kind {
         "bird" => "birds",
         "scan" => "scans",

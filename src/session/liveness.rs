@@ -146,7 +146,7 @@ pub fn effective_status_with(
 }
 
 /// True when the manifest names a worker host that is not this machine.
-fn on_another_host(manifest: &Manifest) -> bool {
+pub fn on_another_host(manifest: &Manifest) -> bool {
     match (&manifest.host, hostname()) {
         (Some(worker), Some(here)) => *worker != here,
         _ => false,

@@ -87,8 +87,8 @@ pub use error::{Result, SessionError};
 pub use home::{data_home, data_home_from, sessions_root, sessions_root_under, HOME_ENV};
 pub use list::{list_sessions, list_sessions_at, SessionListing, SessionSummary, SkippedSession};
 pub use liveness::{
-    effective_status, effective_status_with, hostname, job_process_alive, pid_alive,
-    process_start_time, DEFAULT_STALE_AFTER,
+    effective_status, effective_status_with, hostname, job_process_alive, on_another_host,
+    pid_alive, process_start_time, DEFAULT_STALE_AFTER,
 };
 pub use manifest::{
     Manifest, Override, ShardInfo, Status, MANIFEST_SCHEMA_VERSION, PROGRAM_VERSION,

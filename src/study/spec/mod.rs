@@ -5,8 +5,10 @@
 
 mod keys;
 mod points;
+mod values;
 
 pub use keys::{apply_bird_overrides, bird_parameter, set_keys, SetKey, BIRD_KEYS};
+pub use values::preset_value;
 
 use serde::{Deserialize, Serialize};
 

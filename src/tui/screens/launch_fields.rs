@@ -5,8 +5,7 @@
 
 use crate::model::Variable;
 use crate::preset;
-use crate::study::flight::Setting;
-use crate::study::spec::{set_keys, Speeds, StudySpec};
+use crate::study::spec::{preset_value, set_keys, StudySpec};
 use crate::study::wake_study::WakeSource;
 use crate::study::AnyStudy;
 
@@ -71,55 +70,16 @@ const PLAIN: &[(&str, &str)] = &[
     ("descent_deg", "descent (°)"),
 ];
 
-fn number(x: f64) -> String {
-    format!("{x}")
-}
-
-fn speeds_text(s: &Speeds) -> String {
-    match s {
-        Speeds::Free => "free".into(),
-        Speeds::List(l) if l.len() >= 3 => {
-            let step = l[1] - l[0];
-            let uniform = step > 0.0
-                && l.windows(2)
-                    .all(|w| ((w[1] - w[0]) - step).abs() < 1e-9 * step.max(1.0));
-            if uniform {
-                format!(
-                    "{}:{}:{}",
-                    number(l[0]),
-                    number(l[l.len() - 1]),
-                    number(step)
-                )
-            } else {
-                l.iter().map(|x| number(*x)).collect::<Vec<_>>().join(",")
-            }
-        }
-        Speeds::List(l) => l.iter().map(|x| number(*x)).collect::<Vec<_>>().join(","),
-    }
-}
-
+/// The preset's value of a plain key (empty when it has none).
 fn plain_default(spec: &StudySpec, key: &str) -> String {
-    match key {
-        "bird" => spec.bird.clone(),
-        "speeds" => speeds_text(&spec.speeds),
-        "mesh.points_per_variable" => spec.points_per_variable.to_string(),
-        "resolution.elements" => spec.resolution.elements.to_string(),
-        "resolution.timesteps" => spec.resolution.timesteps.to_string(),
-        "resolution.search_elements" => spec.search_resolution.elements.to_string(),
-        "resolution.search_timesteps" => spec.search_resolution.timesteps.to_string(),
-        "cost" => spec.cost.name().into(),
-        "model" => spec.model.name().into(),
-        "acceleration_ms2" => number(spec.acceleration_ms2),
-        "descent_deg" => number(spec.descent_deg),
-        _ => String::new(),
-    }
+    preset_value(spec, None, key).unwrap_or_default()
 }
 
+/// A variable's preset value: `LO:HI` when free, the value when fixed.
 fn variable_default(spec: &StudySpec, v: Variable) -> String {
-    match spec.variables.get(v) {
-        Setting::Free { lower, upper } => format!("{}:{}", number(lower), number(upper)),
-        Setting::Fixed(x) => number(x),
-    }
+    preset_value(spec, None, &format!("bounds.{}", v.key()))
+        .or_else(|| preset_value(spec, None, &format!("fixed.{}", v.key())))
+        .unwrap_or_default()
 }
 
 /// The form's keys of a wake study: its own settings, and for an

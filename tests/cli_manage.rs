@@ -1,0 +1,323 @@
+//! The command line a user who never opens the workbench lives in (issue
+//! 14): shell completions and manual pages, `run STUDY --list-keys` (and
+//! the README's key table, which must match it), `wingbeat cancel` and
+//! `wingbeat rm`, and one exit code (2) for a missing session in every
+//! command.
+
+mod cli_support;
+
+use cli_support::{failure, home, json, manifest, wingbeat};
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn stdout(out: &std::process::Output) -> String {
+    assert!(
+        out.status.success(),
+        "exit {:?}: {}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout.clone()).unwrap()
+}
+
+#[test]
+fn completions_load_in_bash_and_exist_for_every_shell() {
+    let h = home("cli-manage", "completions");
+    let script = h.join("wingbeat.bash");
+    std::fs::write(&script, stdout(&wingbeat(&h, &["completions", "bash"]))).unwrap();
+    // bash accepts the script and registers a completion for wingbeat.
+    let out = Command::new("bash")
+        .arg("-c")
+        .arg(format!(
+            "source {} && complete -p wingbeat",
+            script.display()
+        ))
+        .output()
+        .unwrap();
+    let registered = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(registered.contains("wingbeat"), "{registered}");
+    let text = std::fs::read_to_string(&script).unwrap();
+    for sub in [
+        "presets",
+        "run",
+        "cancel",
+        "rm",
+        "slurm",
+        "--list-keys",
+        "--sbatch-arg",
+    ] {
+        assert!(text.contains(sub), "bash completion lacks {sub}");
+    }
+    for shell in ["zsh", "fish", "elvish", "powershell"] {
+        let text = stdout(&wingbeat(&h, &["completions", shell]));
+        assert!(
+            text.contains("cancel") && text.contains("presets"),
+            "{shell}"
+        );
+    }
+    let err = failure(&wingbeat(&h, &["completions", "tcsh"]), 2);
+    assert!(err.contains("tcsh"), "{err}");
+}
+
+#[test]
+fn man_writes_one_page_per_command_and_overwrites_only_with_force() {
+    let h = home("cli-manage", "man");
+    let top = stdout(&wingbeat(&h, &["man"]));
+    assert!(
+        top.starts_with(".ie") || top.contains(".TH wingbeat"),
+        "{top}"
+    );
+    let dir = h.join("man1");
+    let written = stdout(&wingbeat(&h, &["man", "--out", dir.to_str().unwrap()]));
+    let mut pages: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    pages.sort();
+    for page in [
+        "wingbeat.1",
+        "wingbeat-run.1",
+        "wingbeat-cancel.1",
+        "wingbeat-rm.1",
+        "wingbeat-slurm.1",
+    ] {
+        assert!(pages.contains(&page.to_string()), "{page} not in {pages:?}");
+        assert!(written.contains(page), "{written}");
+    }
+    let run = std::fs::read_to_string(dir.join("wingbeat-run.1")).unwrap();
+    assert!(
+        run.contains(".TH wingbeat-run") && run.contains("list\\-keys"),
+        "{run}"
+    );
+    let err = failure(&wingbeat(&h, &["man", "--out", dir.to_str().unwrap()]), 2);
+    assert!(err.contains("--force"), "{err}");
+    stdout(&wingbeat(
+        &h,
+        &["man", "--out", dir.to_str().unwrap(), "--force"],
+    ));
+}
+
+/// The keys `run STUDY --list-keys --json` lists.
+fn listed_keys(h: &Path, study: &str) -> Vec<serde_json::Value> {
+    json(&wingbeat(h, &["run", study, "--list-keys", "--json"]))
+        .as_array()
+        .unwrap()
+        .clone()
+}
+
+#[test]
+fn list_keys_gives_every_key_with_what_it_takes_and_the_studys_value() {
+    let h = home("cli-manage", "list-keys");
+    let keys = listed_keys(&h, "cruise-speed-sweep");
+    let find = |k: &str| {
+        keys.iter()
+            .find(|r| r["key"] == k)
+            .unwrap_or_else(|| panic!("{k} not listed"))
+            .clone()
+    };
+    // The pigeon's wing length (presets/birds/pigeon.toml) and a range.
+    let wing = find("wing.length_m");
+    assert!(
+        wing["takes"].as_str().unwrap().contains("0.0001–10"),
+        "{wing}"
+    );
+    let pigeon: f64 = wing["value"].as_str().unwrap().parse().unwrap();
+    assert!(pigeon > 0.2 && pigeon < 0.5, "{wing}");
+    assert_eq!(find("bird")["value"], "pigeon");
+    assert!(find("mesh.points_per_variable")["takes"]
+        .as_str()
+        .unwrap()
+        .contains("integer"));
+    // --set and --bird are applied before listing.
+    let out = wingbeat(
+        &h,
+        &[
+            "run",
+            "cruise-speed-sweep",
+            "--set",
+            "wing.length_m=0.4",
+            "--list-keys",
+            "--json",
+        ],
+    );
+    let changed = json(&out);
+    let row = changed
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["key"] == "wing.length_m")
+        .unwrap()
+        .clone();
+    assert_eq!(row["value"], "0.4");
+    // Text form, scans and wake studies too.
+    let text = stdout(&wingbeat(&h, &["run", "cruise-speed-sweep", "--list-keys"]));
+    assert!(
+        text.contains("aero.cl45") && text.contains("bounds.elevation_deg"),
+        "{text}"
+    );
+    assert!(listed_keys(&h, "pronation-scan")
+        .iter()
+        .any(|r| r["key"] == "bird"));
+    assert!(listed_keys(&h, "wake-glide")
+        .iter()
+        .any(|r| r["key"] == "wake.control_points"));
+    let err = failure(&wingbeat(&h, &["run", "no-such-study", "--list-keys"]), 2);
+    assert!(err.contains("built-in studies"), "{err}");
+}
+
+#[test]
+fn the_readme_key_table_matches_list_keys() {
+    let h = home("cli-manage", "readme-keys");
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    let table: Vec<&str> = readme
+        .lines()
+        .skip_while(|l| !l.starts_with("| key | value |"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    assert!(!table.is_empty(), "README has no `| key | value |` table");
+    let variables: Vec<String> = listed_keys(&h, "cruise-speed-sweep")
+        .iter()
+        .filter_map(|r| {
+            r["key"]
+                .as_str()?
+                .strip_prefix("fixed.")
+                .map(str::to_string)
+        })
+        .collect();
+    let mut in_readme = BTreeSet::new();
+    for row in table {
+        let first = row.split('|').nth(1).unwrap();
+        for key in first.split('`').skip(1).step_by(2) {
+            match key.strip_suffix(".VAR") {
+                Some(prefix) => in_readme.extend(variables.iter().map(|v| format!("{prefix}.{v}"))),
+                None => {
+                    in_readme.insert(key.to_string());
+                }
+            }
+        }
+    }
+    let listed: BTreeSet<String> = listed_keys(&h, "cruise-speed-sweep")
+        .iter()
+        .map(|r| r["key"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(in_readme, listed, "README key table vs --list-keys");
+}
+
+/// A detached run of the full cruise-speed sweep on one thread: minutes of
+/// work, so it is still running when cancelled. Its id and directory.
+fn start_long_run(h: &Path) -> (String, PathBuf) {
+    let started = json(&wingbeat(
+        h,
+        &[
+            "run",
+            "cruise-speed-sweep",
+            "--detach",
+            "--json",
+            "--threads",
+            "1",
+        ],
+    ));
+    let id = started["session"].as_str().unwrap().to_string();
+    let dir = PathBuf::from(started["path"].as_str().unwrap());
+    let t = Instant::now();
+    while manifest(&dir)["status"] != "running" {
+        assert!(
+            t.elapsed() < Duration::from_secs(60),
+            "the worker never started"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    (id, dir)
+}
+
+#[test]
+fn cancel_stops_the_worker_and_keeps_the_session_resumable() {
+    let h = home("cli-manage", "cancel");
+    let (id, dir) = start_long_run(&h);
+    let out = stdout(&wingbeat(&h, &["cancel", &id]));
+    assert_eq!(out.trim(), format!("{id} cancelled"));
+    let m = manifest(&dir);
+    assert_eq!(m["status"], "cancelled", "{m}");
+    // Cancelling it again, or a session that is not there: exit 2.
+    let err = failure(&wingbeat(&h, &["cancel", &id]), 2);
+    assert!(err.contains("not running"), "{err}");
+    failure(&wingbeat(&h, &["cancel", "no-such-session"]), 2);
+}
+
+#[test]
+fn rm_refuses_a_running_session_and_paths_outside_the_sessions_directory() {
+    let h = home("cli-manage", "rm");
+    let (id, dir) = start_long_run(&h);
+    let err = failure(&wingbeat(&h, &["rm", "--yes", &id]), 2);
+    assert!(err.contains("running") && err.contains("--force"), "{err}");
+    assert!(dir.join("manifest.json").is_file());
+    // Not a terminal and no --yes: asks nobody, deletes nothing.
+    let out = wingbeat(&h, &["rm", "--force", &id]);
+    assert!(failure(&out, 2).contains("--yes"));
+    assert!(dir.is_dir());
+    // --force cancels the worker, then deletes.
+    let out = stdout(&wingbeat(&h, &["rm", "--yes", "--force", &id]));
+    assert_eq!(out.trim(), format!("deleted {id}"));
+    assert!(!dir.exists());
+    failure(&wingbeat(&h, &["show", &id]), 2);
+
+    // A session directory outside the sessions directory is never deleted.
+    stdout(&wingbeat(
+        &h,
+        &[
+            "run",
+            "pronation-scan",
+            "--set",
+            "resolution.elements=8",
+            "--set",
+            "resolution.timesteps=64",
+        ],
+    ));
+    let sessions: Vec<PathBuf> = std::fs::read_dir(h.join("sessions"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.join("manifest.json").is_file())
+        .collect();
+    let [inside] = sessions.as_slice() else {
+        panic!("one session expected: {sessions:?}");
+    };
+    let outside = h.join("elsewhere");
+    std::fs::create_dir_all(&outside).unwrap();
+    let copy = outside.join("copy");
+    assert!(Command::new("cp")
+        .arg("-r")
+        .arg(inside)
+        .arg(&copy)
+        .status()
+        .unwrap()
+        .success());
+    let err = failure(&wingbeat(&h, &["rm", "--yes", copy.to_str().unwrap()]), 2);
+    assert!(err.contains("not in the sessions directory"), "{err}");
+    assert!(copy.join("manifest.json").is_file());
+    // Inside, by path: deleted.
+    stdout(&wingbeat(&h, &["rm", "--yes", inside.to_str().unwrap()]));
+    assert!(!inside.exists());
+}
+
+#[test]
+fn a_missing_session_exits_2_in_every_command() {
+    let h = home("cli-manage", "missing");
+    for args in [
+        vec!["show", "nope"],
+        vec!["export", "nope", "--what", "solutions"],
+        vec!["cancel", "nope"],
+        vec!["rm", "--yes", "nope"],
+        vec!["run", "cruise-speed-sweep", "--resume", "--session", "nope"],
+    ] {
+        let err = failure(&wingbeat(&h, &args), 2);
+        assert!(err.contains("nope"), "{args:?}: {err}");
+    }
+}
