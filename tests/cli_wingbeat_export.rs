@@ -30,7 +30,14 @@ fn home() -> Home {
 
 fn export(h: &Home, extra: &[&str]) -> (Output, String) {
     let out_path = h.dir.path().join("out.file");
-    let mut args = vec!["export", WINGBEATS, "--out", out_path.to_str().unwrap()];
+    // Each export of a test replaces the last one's file: --force.
+    let mut args = vec![
+        "export",
+        WINGBEATS,
+        "--out",
+        out_path.to_str().unwrap(),
+        "--force",
+    ];
     args.extend_from_slice(extra);
     let out = wingbeat(h.dir.path(), &args);
     let text = std::fs::read_to_string(&out_path).unwrap_or_default();
