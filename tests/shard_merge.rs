@@ -325,8 +325,8 @@ fn slurm_writes_array_and_merge_scripts_with_absolute_paths() {
     for needle in [
         bird_set.as_str(),
         "#SBATCH --array=0-2",
-        "#SBATCH --time=01:30:00",
-        "#SBATCH --partition=debug",
+        "#SBATCH --time=\"01:30:00\"",
+        "#SBATCH --partition=\"debug\"",
         "#SBATCH --cpus-per-task=2",
         "--shard \"${SLURM_ARRAY_TASK_ID}/3\"",
         "--set 'mesh.points_per_variable=2'",
