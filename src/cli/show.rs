@@ -66,15 +66,19 @@ pub fn sessions(json_output: bool) -> CliResult {
         });
     }
     if listing.sessions.is_empty() {
-        println!(
+        outln!(
             "no sessions under {} (start one with `wingbeat run STUDY`)",
             root.display()
-        );
+        )?;
     } else {
-        println!(
+        outln!(
             "{:<40} {:<20} {:<14} {:<12} {:>10}  created",
-            "session", "study", "bird", "status", "progress"
-        );
+            "session",
+            "study",
+            "bird",
+            "status",
+            "progress"
+        )?;
         for s in &listing.sessions {
             let progress = s
                 .progress
@@ -90,12 +94,12 @@ pub fn sessions(json_output: bool) -> CliResult {
                 progress,
                 s.created
             );
-            println!("{}", terminal_safe(&row));
+            outln!("{}", terminal_safe(&row))?;
         }
     }
     for s in &listing.skipped {
         let line = format!("skipped {}: {}", s.path.display(), s.reason);
-        eprintln!("{}", terminal_safe(&line));
+        note!("{}", terminal_safe(&line));
     }
     Ok(())
 }
@@ -199,16 +203,19 @@ pub fn show(which: &str, json_output: bool) -> CliResult {
         });
     }
     for line in about(&session, &manifest, status, progress.as_ref()) {
-        println!("{}", terminal_safe(&line));
+        outln!("{}", terminal_safe(&line))?;
     }
     if let Some(record) = &record {
         for line in super::record::inputs_block(record) {
-            println!("{}", terminal_safe(&line));
+            outln!("{}", terminal_safe(&line))?;
         }
     }
     if let Some(r) = &results {
-        println!();
-        print!("{}", terminal_safe(&results_table(r)));
+        outln!()?;
+        super::output::print_text(&terminal_safe(&results_text(
+            r,
+            super::tables::output_width(),
+        )))?;
     }
     Ok(())
 }
@@ -233,8 +240,21 @@ fn solution_row(s: &Solution) -> String {
     )
 }
 
-/// Human-readable table of a study's results.
-pub fn results_table(r: &StudyResults) -> String {
+/// The results as text, `width` characters wide where the columns allow:
+/// the header, an optimisation's best solution of every family at each
+/// point (and a sweep's minimum-power speed), a scan's or a wake study's
+/// tables, and the summary's checked statements.
+pub fn results_text(r: &StudyResults, width: usize) -> String {
+    let mut out = results_table(r);
+    if r.points.is_empty() || r.wake.is_some() {
+        out.push_str(&super::tables::tables_text(r, width));
+    }
+    out.push_str(&super::tables::statements_text(r));
+    out
+}
+
+/// The header and the points of a study's results.
+fn results_table(r: &StudyResults) -> String {
     let mut out = String::new();
     out.push_str(&format!(
         "{} · {} · session {}\n",

@@ -74,6 +74,7 @@ mod list;
 mod liveness;
 mod manifest;
 pub mod names;
+pub mod output;
 mod progress;
 mod store;
 pub mod time;
@@ -88,8 +89,8 @@ pub use home::{
 };
 pub use list::{list_sessions, list_sessions_at, SessionListing, SessionSummary, SkippedSession};
 pub use liveness::{
-    effective_status, effective_status_with, hostname, job_process_alive, pid_alive,
-    process_start_time, DEFAULT_STALE_AFTER,
+    effective_status, effective_status_with, hostname, job_process_alive, on_another_host,
+    pid_alive, process_start_time, DEFAULT_STALE_AFTER,
 };
 pub use manifest::{
     Manifest, Override, ShardInfo, Status, MANIFEST_SCHEMA_VERSION, PROGRAM_VERSION,

@@ -2,8 +2,12 @@
 //! paths), format (CSV, JSON, VTK for postures and paths) and path (default
 //! `exports/` in the session directory). The bytes come from
 //! [`crate::export::render`], the code path of `wingbeat export`, and are
-//! written with [`session::write_atomic`], a CSV or VTK file with its
-//! sidecar `FILE.meta.json` as `wingbeat export` writes it. Kinematics and forces are the
+//! written with the output writer of `wingbeat export`
+//! ([`session::output::write_path`]: a link is followed, a FIFO or device
+//! written through, a regular file replaced atomically — the dialog shows
+//! the path it will write, so writing it is the user's confirmation), a CSV
+//! or VTK file with its sidecar `FILE.meta.json` as `wingbeat export`
+//! writes it. Kinematics and forces are the
 //! time histories the run stored in the session (`histories-ID.json`);
 //! nothing here evaluates the model, and a session without stored
 //! histories says so (`wingbeat export` replays them).
@@ -238,7 +242,7 @@ impl ExportDialog {
                 .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         }
         for (file, bytes) in rendered.files(&path).map_err(|e| e.to_string())? {
-            session::write_atomic(&file, &bytes).map_err(|e| e.to_string())?;
+            session::output::write_path(&file, &bytes, true).map_err(|e| e.to_string())?;
         }
         Ok(path)
     }
