@@ -8,8 +8,8 @@
 //! following Nocedal & Wright, *Numerical Optimization* (2nd ed.), ch. 18:
 //! a line-search SQP method with
 //!
-//! * QP subproblems solved by Clarabel,
-//!   with an ℓ1-elastic fallback when the linearised constraints are
+//! * QP subproblems solved by a dense dual active-set method (Clarabel
+//!   if it fails, or on request), with an ℓ1-elastic fallback (Clarabel) when the linearised constraints are
 //!   inconsistent with the bounds;
 //! * a damped (Powell) BFGS approximation of the Hessian of the Lagrangian
 //!   ([`bfgs`]);
@@ -76,6 +76,7 @@ mod tests;
 pub use bfgs::{BfgsUpdate, DampedBfgs};
 pub use mesh::mesh_points;
 pub use problem::{EvalFailure, Evaluation, Gradients, Problem};
+pub use qp::QpMethod;
 pub use result::{SqpDiagnostics, SqpResult, StopReason};
 pub use settings::{SettingsError, SqpSettings, SqpSettingsBuilder};
 pub use sqp::{minimise, minimise_with_cancel, minimise_with_stop};

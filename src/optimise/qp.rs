@@ -42,11 +42,14 @@
 //! for the ℓ1 merit function with penalty ρ; its equality multipliers are
 //! bounded by ρ in magnitude.
 
+mod active_set;
+
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
 
 /// Clarabel's gap and feasibility tolerances (default 1e-8). Its dual
 /// residual is relative to the size of the multipliers, so with bound
@@ -73,6 +76,33 @@ pub(crate) struct QpInput<'a> {
     pub(crate) upper: &'a DVector<f64>,
     /// Optional trust box |d|∞ ≤ Δ.
     pub(crate) trust: Option<f64>,
+    /// How the plain subproblem is solved.
+    pub(crate) method: QpMethod,
+}
+
+/// How the plain QP subproblem is solved (the elastic one always by Clarabel).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum QpMethod {
+    /// The dense dual active-set method (`qp/active_set.rs`), falling back
+    /// to Clarabel if it fails: exact, and ≈ 100× cheaper on these sizes.
+    #[default]
+    ActiveSet,
+    /// Clarabel's interior-point method (the method before the active set).
+    Clarabel,
+}
+
+impl QpMethod {
+    /// Every method.
+    pub const ALL: [QpMethod; 2] = [QpMethod::ActiveSet, QpMethod::Clarabel];
+
+    /// Its name (`active-set`, `clarabel`), as serialised.
+    pub fn name(&self) -> &'static str {
+        match self {
+            QpMethod::ActiveSet => "active-set",
+            QpMethod::Clarabel => "clarabel",
+        }
+    }
 }
 
 /// A usable QP solution.
@@ -138,8 +168,15 @@ enum Row {
     Slack,
 }
 
-/// Solve the plain subproblem.
+/// Solve the plain subproblem: by the active-set method (Clarabel if that
+/// fails for any reason but inconsistent constraints), or by Clarabel.
 pub(crate) fn solve(input: &QpInput<'_>) -> QpOutcome {
+    if input.method == QpMethod::ActiveSet {
+        match active_set::solve(input) {
+            QpOutcome::Failed(_) => {}
+            outcome => return outcome,
+        }
+    }
     assemble_and_solve(input, None)
 }
 
@@ -373,6 +410,7 @@ mod tests {
             lower: &lower,
             upper: &upper,
             trust: None,
+            method: QpMethod::Clarabel,
         };
         let QpOutcome::Step(step) = solve(&input) else {
             panic!("QP should solve");
@@ -403,11 +441,70 @@ mod tests {
             lower: &lower,
             upper: &upper,
             trust: None,
+            method: QpMethod::Clarabel,
         };
         assert!(matches!(solve(&input), QpOutcome::Infeasible));
         let QpOutcome::Step(step) = solve_elastic(&input, 10.0) else {
             panic!("elastic QP is always feasible");
         };
         assert!((step.d[0] - 1.0).abs() < 1e-6 && (step.d[1] - 1.0).abs() < 1e-6);
+    }
+
+    /// The active-set method and Clarabel agree on step and multipliers of
+    /// random strictly convex QPs with up to two equalities and a box (and
+    /// both call the same ones infeasible).
+    #[test]
+    fn active_set_agrees_with_clarabel() {
+        use proptest::prelude::*;
+        use proptest::test_runner::{Config, TestRunner};
+        let mut runner = TestRunner::new(Config::with_cases(300));
+        let case = (2usize..=7, 0usize..=2).prop_flat_map(|(n, m)| {
+            (
+                prop::collection::vec(-1.0..1.0f64, n * n),
+                prop::collection::vec(-2.0..2.0f64, n),
+                prop::collection::vec(-1.0..1.0f64, m * n),
+                prop::collection::vec(-0.3..0.3f64, m),
+                prop::collection::vec(0.0..0.3f64, 2 * n),
+            )
+                .prop_map(move |v| (n, m, v))
+        });
+        runner
+            .run(&case, |(n, m, (a, g, jac, c, widths))| {
+                let a = DMatrix::from_vec(n, n, a);
+                let b = &a * a.transpose() + DMatrix::identity(n, n) * 0.1;
+                let g = DVector::from_vec(g);
+                let j = DMatrix::from_row_slice(m, n, &jac);
+                let c = DVector::from_vec(c);
+                let lower = DVector::from_fn(n, |i, _| -widths[i]);
+                let upper = DVector::from_fn(n, |i, _| widths[n + i]);
+                let input = |method| QpInput {
+                    hessian: &b,
+                    gradient: &g,
+                    jacobian: &j,
+                    constraints: &c,
+                    lower: &lower,
+                    upper: &upper,
+                    trust: None,
+                    method,
+                };
+                let dense = active_set::solve(&input(QpMethod::ActiveSet));
+                let clarabel = solve(&input(QpMethod::Clarabel));
+                match (dense, clarabel) {
+                    (QpOutcome::Step(x), QpOutcome::Step(y)) => {
+                        prop_assert!((&x.d - &y.d).amax() < 1e-6, "d {} vs {}", x.d, y.d);
+                        let scale = 1.0 + y.lambda.amax();
+                        prop_assert!(
+                            (&x.lambda - &y.lambda).amax() < 1e-5 * scale,
+                            "λ {} vs {}",
+                            x.lambda,
+                            y.lambda
+                        );
+                    }
+                    (QpOutcome::Infeasible, QpOutcome::Infeasible) => {}
+                    (x, y) => prop_assert!(false, "active set {x:?}, Clarabel {y:?}"),
+                }
+                Ok(())
+            })
+            .unwrap();
     }
 }

@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::qp::QpMethod;
+
 /// Settings of [`minimise`](super::minimise). Build with
 /// [`SqpSettings::builder`]; [`SqpSettings::default`] gives the defaults
 /// listed on each field.
@@ -62,6 +64,10 @@ pub struct SqpSettings {
     /// residual or ‖c‖∞ halved relative to its best so far, or a merit
     /// decrease above 1e-8 relative). Default 10.
     pub stall_iterations: usize,
+    /// How the QP subproblems are solved. Default
+    /// [`QpMethod::ActiveSet`].
+    #[serde(default)]
+    pub qp_method: QpMethod,
 }
 
 impl Default for SqpSettings {
@@ -77,6 +83,7 @@ impl Default for SqpSettings {
             max_backtracks: 30,
             forward_differences: false,
             stall_iterations: 10,
+            qp_method: QpMethod::ActiveSet,
         }
     }
 }
@@ -195,6 +202,10 @@ impl SqpSettingsBuilder {
     setter!(
         /// See [`SqpSettings::stall_iterations`].
         stall_iterations: usize
+    );
+    setter!(
+        /// See [`SqpSettings::qp_method`].
+        qp_method: QpMethod
     );
 
     /// Validate and return the settings.

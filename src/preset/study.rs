@@ -37,6 +37,7 @@ use super::error::{BuildError, PresetError};
 use crate::model::Resolution;
 use crate::model::Variable;
 use crate::study::flight::VariableSet;
+use crate::study::method::SearchMethod;
 use crate::study::multistart::POINTS_PER_VARIABLE;
 use crate::study::parse::{closed_range, sweep};
 use crate::study::spec::{Speeds, StudySpec};
@@ -233,6 +234,7 @@ pub fn parse(text: &str, origin: &str) -> Result<StudySpec, PresetError> {
         bird_overrides: Vec::new(),
         axes: Vec::new(),
         summary: f.summary.unwrap_or_else(|| "default".into()),
+        search: SearchMethod::default(),
         parts: f.parts,
     };
     for (key, value) in &f.bird_parameters {

@@ -17,12 +17,13 @@
 use serde::{Deserialize, Serialize};
 
 use super::error::FieldError;
+use super::method::Derivatives;
 use super::parse::closed_range;
 use crate::model::named::parse_by_name;
 use crate::model::{
     EvalOptions, Evaluation, FlightCondition, Kinematics, Variable, Variant, WingModel,
 };
-use crate::optimise::{EvalFailure, Evaluation as SqpEvaluation, Problem};
+use crate::optimise::{EvalFailure, Evaluation as SqpEvaluation, Gradients, Problem};
 
 /// Momentum-iteration tolerance used inside the optimiser (m/s): tight enough
 /// that the iteration adds no noise to finite-difference gradients.
@@ -199,6 +200,7 @@ pub struct FlightProblem<'a> {
     variant: Variant,
     free: Vec<Variable>,
     weight_n: f64,
+    derivatives: Derivatives,
 }
 
 /// The physical point and model evaluation behind a scaled point.
@@ -231,7 +233,15 @@ impl<'a> FlightProblem<'a> {
             variant,
             free: variables.free_variables(),
             weight_n: model.bird().weight_n(),
+            derivatives: Derivatives::FiniteDifference,
         }
+    }
+
+    /// This problem with its gradients by `derivatives` (by default finite
+    /// differences, taken by the SQP).
+    pub fn with_derivatives(mut self, derivatives: Derivatives) -> Self {
+        self.derivatives = derivatives;
+        self
     }
 
     /// The variable settings.
@@ -250,9 +260,8 @@ impl<'a> FlightProblem<'a> {
         self.weight_n
     }
 
-    /// Evaluate the model at a scaled point.
-    pub fn point(&self, scaled: &[f64], histories: bool) -> Result<FlightPoint, EvalFailure> {
-        let values = self.variables.physical(scaled);
+    /// The model's inputs at the physical `values`.
+    fn inputs(&self, values: &[f64; 7]) -> (Kinematics, FlightCondition) {
         let kinematics = Kinematics {
             frequency_hz: values[Variable::FrequencyHz.index()],
             elevation_deg: values[Variable::ElevationDeg.index()],
@@ -266,18 +275,38 @@ impl<'a> FlightProblem<'a> {
             acceleration_ms2: self.acceleration_ms2,
             descent_deg: self.descent_deg,
         };
+        (kinematics, condition)
+    }
+
+    fn options(&self, histories: bool) -> EvalOptions {
+        EvalOptions {
+            variant: self.variant,
+            histories,
+            momentum_tolerance_ms: OPTIMISER_MOMENTUM_TOLERANCE_MS,
+        }
+    }
+
+    /// Evaluate the model at a scaled point.
+    pub fn point(&self, scaled: &[f64], histories: bool) -> Result<FlightPoint, EvalFailure> {
+        let values = self.variables.physical(scaled);
+        let (kinematics, condition) = self.inputs(&values);
         let evaluation = self
             .model
-            .evaluate(
-                &kinematics,
-                &condition,
-                &EvalOptions {
-                    variant: self.variant,
-                    histories,
-                    momentum_tolerance_ms: OPTIMISER_MOMENTUM_TOLERANCE_MS,
-                },
-            )
+            .evaluate(&kinematics, &condition, &self.options(histories))
             .map_err(|e| EvalFailure::new(e.to_string()))?;
+        self.check(&evaluation, condition.speed_ms)?;
+        let cost = self
+            .cost
+            .value(evaluation.power_w, condition.speed_ms, self.descent_deg);
+        Ok(FlightPoint {
+            values,
+            evaluation,
+            cost,
+        })
+    }
+
+    /// The evaluation converged and its cost is finite.
+    fn check(&self, evaluation: &Evaluation, speed_ms: f64) -> Result<(), EvalFailure> {
         if !evaluation.converged {
             return Err(EvalFailure::new(format!(
                 "momentum iteration did not converge (|Δv| = {:e} m/s)",
@@ -286,19 +315,68 @@ impl<'a> FlightProblem<'a> {
         }
         let cost = self
             .cost
-            .value(evaluation.power_w, condition.speed_ms, self.descent_deg);
+            .value(evaluation.power_w, speed_ms, self.descent_deg);
         if !cost.is_finite() {
             return Err(EvalFailure::new(format!(
                 "{} is not finite at V = {} m/s",
                 self.cost.name(),
-                condition.speed_ms
+                speed_ms
             )));
         }
-        Ok(FlightPoint {
-            values,
-            evaluation,
-            cost,
+        Ok(())
+    }
+
+    /// Exact gradients of the scaled problem at `scaled`: the model's
+    /// gradient per physical unit ([`Gradient`]) times each free variable's
+    /// range `ub − lb`, with the cost's chain rule (`d(P/V) = dP/V − P dV/V²`,
+    /// and `P/V_z` likewise since `V_z ∝ V` at a fixed descent angle),
+    /// divided by `m g` like the problem.
+    fn exact_gradients(&self, scaled: &[f64]) -> Option<Gradients> {
+        let values = self.variables.physical(scaled);
+        let (kinematics, condition) = self.inputs(&values);
+        let (evaluation, gradient) = self
+            .model
+            .evaluate_with_gradient(&kinematics, &condition, &self.options(false))
+            .ok()?;
+        self.check(&evaluation, condition.speed_ms).ok()?;
+        let speed = condition.speed_ms;
+        let cost = self.cost.value(evaluation.power_w, speed, self.descent_deg);
+        let per_unit = |row: &[f64; 7], v: Variable| row[gradient_index(v)];
+        // C = P / (V s) with s = 1 (P/V) or s = −sin β (P/V_z):
+        // dC = dP / (V s) − C dV / V
+        let cost_per_unit = |v: Variable| {
+            let dp = per_unit(&gradient.power_w, v);
+            let dv = if v == Variable::SpeedMs { 1.0 } else { 0.0 };
+            match self.cost {
+                Cost::Power => dp,
+                Cost::CostOfTransport | Cost::CostOfVerticalTransport => {
+                    let per_power = self.cost.value(1.0, speed, self.descent_deg);
+                    dp * per_power - cost * dv / speed
+                }
+            }
+        };
+        let scale = |v: Variable| match self.variables.get(v) {
+            Setting::Free { lower, upper } => (upper - lower) / self.weight_n,
+            Setting::Fixed(_) => 0.0,
+        };
+        let column = |f: &dyn Fn(Variable) -> f64| -> Vec<f64> {
+            self.free.iter().map(|&v| f(v) * scale(v)).collect()
+        };
+        Some(Gradients {
+            objective: column(&cost_per_unit),
+            jacobian: vec![
+                column(&|v| per_unit(&gradient.fx_residual_n, v)),
+                column(&|v| per_unit(&gradient.fz_residual_n, v)),
+            ],
         })
+    }
+}
+
+/// Position of `v` in a [`Gradient`] row: `f, Φ, Θ, γ, E, T_d, V`.
+fn gradient_index(v: Variable) -> usize {
+    match v {
+        Variable::SpeedMs => 6,
+        other => other.index() - 1,
     }
 }
 
@@ -324,5 +402,14 @@ impl Problem for FlightProblem<'_> {
                 p.evaluation.fz_residual_n() / self.weight_n,
             ],
         })
+    }
+
+    /// Exact gradients with [`Derivatives::Exact`]; otherwise `None`, and the
+    /// SQP takes finite differences.
+    fn gradients(&self, x: &[f64]) -> Option<Gradients> {
+        match self.derivatives {
+            Derivatives::Exact => self.exact_gradients(x),
+            Derivatives::FiniteDifference => None,
+        }
     }
 }

@@ -20,6 +20,7 @@ pub mod error;
 pub mod families;
 pub mod flight;
 pub mod headline;
+pub mod method;
 pub mod multistart;
 pub mod parse;
 pub mod replay;

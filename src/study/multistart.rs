@@ -18,6 +18,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use super::flight::FlightProblem;
+use super::method::SearchMethod;
 use crate::optimise::{mesh_points, minimise_with_cancel, SqpResult, SqpSettings, StopReason};
 
 /// Mesh points per free variable `k` a study may ask for (`k^n` starts:
@@ -46,6 +47,16 @@ impl Default for SearchSettings {
             final_sqp: sqp_settings(1e-5, 100),
             dedupe_tolerance: 2e-3,
         }
+    }
+}
+
+impl SearchSettings {
+    /// These settings at `points_per_variable` with the QP solver of `method`.
+    pub fn with_method(mut self, points_per_variable: usize, method: &SearchMethod) -> Self {
+        self.points_per_variable = points_per_variable;
+        self.search_sqp.qp_method = method.qp;
+        self.final_sqp.qp_method = method.qp;
+        self
     }
 }
 

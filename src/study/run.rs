@@ -99,6 +99,7 @@ impl PointPlan {
             spec.cost,
             spec.model,
         )
+        .with_derivatives(spec.search.derivatives)
     }
 }
 
@@ -133,10 +134,7 @@ fn plan_points(
 }
 
 fn search_settings(spec: &StudySpec) -> SearchSettings {
-    SearchSettings {
-        points_per_variable: spec.points_per_variable,
-        ..SearchSettings::default()
-    }
+    SearchSettings::default().with_method(spec.points_per_variable, &spec.search)
 }
 
 /// Run `spec`; `resolve_bird` turns the study's bird names into parameters.

@@ -137,6 +137,7 @@ impl<'s> Iterate<'s> {
                 lower: &d_lower,
                 upper: &d_upper,
                 trust: None,
+                method: self.settings.qp_method,
             };
             let mut step = match compute_step(input, &self.lambda, self.mu.amax(), &mut self.diag) {
                 Ok(s) => s,

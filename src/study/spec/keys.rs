@@ -11,6 +11,7 @@ use crate::model::named::UnknownName;
 use crate::model::{Bird, Resolution, Variable, Variant};
 use crate::study::error::SetError;
 use crate::study::flight::Cost;
+use crate::study::method::SearchMethod;
 use crate::study::multistart::POINTS_PER_VARIABLE;
 use crate::study::parse::{bounds, integer_in, invalid, number, number_in, span, sweep_in};
 
@@ -102,6 +103,7 @@ pub fn set_keys() -> Vec<SetKey> {
     ]
     .map(|(k, h)| (k.to_string(), h))
     .into();
+    keys.extend(SearchMethod::keys().map(|(k, h)| (k.to_string(), h)));
     for (key, lo, hi) in BIRD_KEYS {
         keys.push((key.to_string(), format!("bird parameter, {lo}–{hi}")));
     }
@@ -195,6 +197,7 @@ impl StudySpec {
             "resolution.search_timesteps" => {
                 self.search_resolution.timesteps = timesteps(key, value)?
             }
+            _ if self.search.set(key, value)? => {}
             _ => {
                 if let Some(&(_, lo, hi)) = BIRD_KEYS.iter().find(|(k, _, _)| *k == key) {
                     let x = number_in(key, value, lo, hi)?;

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{FieldError, SetError};
 use super::flight::{Cost, Setting, VariableSet};
+use super::method::SearchMethod;
 use crate::model::{Resolution, Variable, Variant};
 
 /// The flight speeds of a study.
@@ -63,6 +64,10 @@ pub struct StudySpec {
     /// Which headline summary the study states (`default`, `elevation-bound`, …).
     #[serde(default = "default_summary")]
     pub summary: String,
+    /// How the search reaches its minima (`search.*` keys); a stored spec
+    /// without it ran [`SearchMethod::previous`].
+    #[serde(default = "SearchMethod::previous")]
+    pub search: SearchMethod,
     /// Parts of a study: each applies its own `KEY=VALUE` overrides on top of
     /// the study (and may have its own axes); no parts = one part.
     #[serde(default)]

@@ -1,0 +1,113 @@
+//! How the multi-start search reaches its minima (docs/studies.md, "How the
+//! search is made fast"): the derivatives of the flight problem, the QP
+//! solver of the SQP subproblems, and whether a start stops early once it
+//! has entered the basin of a minimum its chunk already found. Every choice
+//! keeps the thesis's mesh as the set of starts and the same minima; the
+//! previous methods stay reachable (`--set search.derivatives=finite-difference`,
+//! `search.qp=clarabel`, `search.early_stop=false`) for side-by-side checks.
+
+use serde::{Deserialize, Serialize};
+
+use super::error::SetError;
+use super::parse::invalid;
+use crate::model::named::parse_by_name;
+use crate::optimise::QpMethod;
+
+/// How the SQP gets the gradient of the cost and of the balance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Derivatives {
+    /// Exact, from the model's dual-number gradient
+    /// ([`crate::model::WingModel::evaluate_with_gradient`]).
+    Exact,
+    /// Finite differences (forward in the search, central in the
+    /// refinement), the method before the exact gradient.
+    FiniteDifference,
+}
+
+impl Derivatives {
+    /// Every method, for help texts.
+    pub const ALL: [Derivatives; 2] = [Derivatives::Exact, Derivatives::FiniteDifference];
+
+    /// `--set search.derivatives` name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Derivatives::Exact => "exact",
+            Derivatives::FiniteDifference => "finite-difference",
+        }
+    }
+}
+
+parse_by_name!(Derivatives, "derivatives", name);
+
+/// The methods of one study's search (`--set search.*`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SearchMethod {
+    /// Gradients of the flight problem.
+    pub derivatives: Derivatives,
+    /// Solver of the plain QP subproblems.
+    pub qp: QpMethod,
+    /// Stop a start once it is in the basin of a minimum found earlier in its chunk.
+    pub early_stop: bool,
+}
+
+impl Default for SearchMethod {
+    /// Exact derivatives, the active-set QP, early stopping.
+    fn default() -> Self {
+        SearchMethod {
+            derivatives: Derivatives::Exact,
+            qp: QpMethod::ActiveSet,
+            early_stop: true,
+        }
+    }
+}
+
+impl SearchMethod {
+    /// The methods before issue 16 (finite differences, Clarabel, every
+    /// start run to its end): what a stored study without a `search` entry ran.
+    pub fn previous() -> Self {
+        SearchMethod {
+            derivatives: Derivatives::FiniteDifference,
+            qp: QpMethod::Clarabel,
+            early_stop: false,
+        }
+    }
+
+    /// The `--set` keys, with their value syntax.
+    pub fn keys() -> [(&'static str, String); 3] {
+        let names = |all: &[&str]| all.join(" | ");
+        [
+            (
+                "search.derivatives",
+                names(&Derivatives::ALL.map(|d| d.name())),
+            ),
+            ("search.qp", names(&QpMethod::ALL.map(|q| q.name()))),
+            ("search.early_stop", "true | false".into()),
+        ]
+    }
+
+    /// Apply `search.NAME=VALUE`; `Ok(false)` if `key` is not a search key.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<bool, SetError> {
+        match key {
+            "search.derivatives" => {
+                self.derivatives = value.parse().map_err(|source| SetError::Name {
+                    key: key.into(),
+                    source,
+                })?
+            }
+            "search.qp" => {
+                self.qp = QpMethod::ALL
+                    .into_iter()
+                    .find(|q| q.name() == value)
+                    .ok_or_else(|| invalid(key, value, "give active-set or clarabel"))?
+            }
+            "search.early_stop" => {
+                self.early_stop = value
+                    .parse()
+                    .map_err(|_| invalid(key, value, "give true or false"))?
+            }
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+}
