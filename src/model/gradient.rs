@@ -192,19 +192,19 @@ impl WingModel {
                     ]
                 };
                 let cols = [row(0), row(1), row(2)];
-                std::array::from_fn(|i| std::array::from_fn(|k| cols[k][i]))
+                three(|i| three(|k| cols[k][i]))
             };
             // C = (R_θ R_φ) R_γ: columns 0 and 2 rotate about y.
-            let c_wing: [[D; 3]; 3] = std::array::from_fn(|i| {
+            let c_wing: [[D; 3]; 3] = three(|i| {
                 [
                     arm[i][0] * cg + arm[i][2] * sg,
                     arm[i][1],
                     arm[i][2] * cg - arm[i][0] * sg,
                 ]
             });
-            let arm_path: [D; 3] = std::array::from_fn(|a| e * c_wing[1][a]);
+            let arm_path: [D; 3] = three(|a| e * c_wing[1][a]);
             let hand_path: [D; 3] =
-                std::array::from_fn(|a| e * cs * c_wing[1][a] + e * ss * c_wing[2][a]);
+                three(|a| e * cs * c_wing[1][a] + e * ss * c_wing[2][a]);
             paths.push((arm_path, hand_path, c_wing));
             poses.push(Pose {
                 e,
@@ -228,17 +228,17 @@ impl WingModel {
             let (prev, next) = (&paths[(n + n_t - 1) % n_t], &paths[(n + 1) % n_t]);
             let c = &paths[n].2;
             let rate = |a: [D; 3], b: [D; 3]| -> [D; 3] {
-                std::array::from_fn(|k| (b[k] - a[k]) * half_rate)
+                three(|k| (b[k] - a[k]) * half_rate)
             };
             let (arm_rate, hand_rate) = (rate(prev.0, next.0), rate(prev.1, next.1));
             let to_wing = |v: [D; 3]| -> [D; 3] {
-                std::array::from_fn(|i| c[i][0] * v[0] + c[i][1] * v[1] + c[i][2] * v[2])
+                three(|i| c[i][0] * v[0] + c[i][1] * v[1] + c[i][2] * v[2])
             };
             let arm_per_lever = to_wing(arm_rate);
             let hand_rate3 = to_wing(hand_rate);
-            let arm_offset: [D; 3] = std::array::from_fn(|i| c[i][0] * speed);
+            let arm_offset: [D; 3] = three(|i| c[i][0] * speed);
             let wrist_velocity: [D; 3] =
-                std::array::from_fn(|i| arm_offset[i] + arm_per_lever[i] * wrist);
+                three(|i| arm_offset[i] + arm_per_lever[i] * wrist);
             let pose = &mut poses[n];
             let (cs, ss) = (pose.cos_sigma, pose.sin_sigma);
             let rotate = |u: [D; 3]| [u[0], cs * u[1] + ss * u[2], cs * u[2] - ss * u[1]];
@@ -272,12 +272,11 @@ impl WingModel {
         let velocities: Vec<[[D; 3]; 2]> = poses
             .iter()
             .map(|p| {
-                std::array::from_fn(|g| {
+                let group = |g: usize| {
                     let m = &p.to_blade[g];
-                    std::array::from_fn(|a| {
-                        p.offset[g][a] + m[a][0] * induced[0] + m[a][2] * induced[1]
-                    })
-                })
+                    three(|a| p.offset[g][a] + m[a][0] * induced[0] + m[a][2] * induced[1])
+                };
+                [group(0), group(1)]
             })
             .collect();
         let velocity = |n: usize, g: usize| -> [D; 3] { velocities[n][g] };
@@ -548,4 +547,10 @@ fn magnitude(x: D, rounding: f64, boundary: Option<(usize, f64)>) -> D {
         value: x.value.abs(),
         tangent,
     }
+}
+
+/// `[f(0), f(1), f(2)]`: built in place (`std::array::from_fn` copies each
+/// dual number through a guard, which cost a sixth of a gradient in memmove).
+fn three<T>(mut f: impl FnMut(usize) -> T) -> [T; 3] {
+    [f(0), f(1), f(2)]
 }

@@ -95,6 +95,7 @@ pub(crate) struct Evaluator<'a, P: Problem + ?Sized> {
     problem: &'a P,
     m: usize,
     count: AtomicUsize,
+    gradients: AtomicUsize,
 }
 
 impl<'a, P: Problem + ?Sized> Evaluator<'a, P> {
@@ -104,6 +105,7 @@ impl<'a, P: Problem + ?Sized> Evaluator<'a, P> {
             problem,
             m: problem.equality_count(),
             count: AtomicUsize::new(0),
+            gradients: AtomicUsize::new(0),
         }
     }
 
@@ -126,6 +128,7 @@ impl<'a, P: Problem + ?Sized> Evaluator<'a, P> {
     /// Analytic gradients if the problem provides valid ones.
     pub(crate) fn analytic_gradients(&self, x: &[f64], n: usize) -> Option<Gradients> {
         let g = self.problem.gradients(x)?;
+        self.gradients.fetch_add(1, Ordering::Relaxed);
         let ok = g.objective.len() == n
             && g.objective.iter().all(|v| v.is_finite())
             && g.jacobian.len() == self.m
@@ -138,5 +141,10 @@ impl<'a, P: Problem + ?Sized> Evaluator<'a, P> {
     /// Number of calls to [`Problem::evaluate`] so far.
     pub(crate) fn count(&self) -> usize {
         self.count.load(Ordering::Relaxed)
+    }
+
+    /// Number of gradients [`Problem::gradients`] returned so far.
+    pub(crate) fn gradient_count(&self) -> usize {
+        self.gradients.load(Ordering::Relaxed)
     }
 }

@@ -34,6 +34,10 @@ pub enum StopReason {
     EvaluationFailed,
     /// The cancellation flag or callback requested a stop.
     Cancelled,
+    /// The caller's watch ended the run at an iterate it judged (see
+    /// [`minimise_watched`](super::minimise_watched)), e.g. one already in
+    /// the basin of a known minimum.
+    Halted,
     /// Inconsistent dimensions, NaN in the start, or lb > ub.
     InvalidInput(String),
 }
@@ -86,6 +90,10 @@ pub struct SqpResult {
     /// Calls to [`Problem::evaluate`](super::Problem::evaluate), including
     /// finite differences and rejected trial points.
     pub evaluations: usize,
+    /// Calls to [`Problem::gradients`](super::Problem::gradients) (0 when
+    /// the problem has none).
+    #[serde(default)]
+    pub gradient_evaluations: usize,
     /// Why the run stopped.
     pub stop: StopReason,
     /// Projected KKT residual ‖x − Π_\[lb,ub\](x − ∇ₓL)‖∞ at `x` (∞ if it

@@ -82,16 +82,45 @@ pub fn minimise_with_cancel<P: Problem + ?Sized>(
 
 /// As [`minimise`], calling `should_stop` at the start of every iteration and
 /// stopping with [`StopReason::Cancelled`] when it returns `true`.
-///
-/// The iteration of the module docs, one named step each: derivatives
-/// (step 1), the BFGS update (2), then `Iterate::step` for the QP, the
-/// convergence test, the penalty and the line search (3–6), and
-/// `Iterate::accept` for the move and the stall bookkeeping.
 pub fn minimise_with_stop<P: Problem + ?Sized, F: Fn() -> bool>(
     problem: &P,
     x0: &[f64],
     settings: &SqpSettings,
     should_stop: F,
+) -> SqpResult {
+    minimise_watched(problem, x0, settings, |_, _| {
+        if should_stop() {
+            Watch::Cancel
+        } else {
+            Watch::Continue
+        }
+    })
+}
+
+/// What a caller's watch says of the iterate at the start of an iteration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Watch {
+    /// Go on.
+    Continue,
+    /// Stop with [`StopReason::Cancelled`].
+    Cancel,
+    /// Stop with [`StopReason::Halted`]: the caller has what it needs of
+    /// this run (the iterate and its evaluation are reported as they are).
+    Halt,
+}
+
+/// As [`minimise`], showing `watch` the iterate x_k and its evaluation at
+/// the start of every iteration (before its derivatives are taken).
+///
+/// The iteration of the module docs, one named step each: derivatives
+/// (step 1), the BFGS update (2), then `Iterate::step` for the QP, the
+/// convergence test, the penalty and the line search (3–6), and
+/// `Iterate::accept` for the move and the stall bookkeeping.
+pub fn minimise_watched<P: Problem + ?Sized, F: FnMut(&[f64], &Evaluation) -> Watch>(
+    problem: &P,
+    x0: &[f64],
+    settings: &SqpSettings,
+    mut watch: F,
 ) -> SqpResult {
     let n = problem.dimension();
     let (lower, upper) = problem.bounds();
@@ -111,9 +140,13 @@ pub fn minimise_with_stop<P: Problem + ?Sized, F: Fn() -> bool>(
     let mut it = Iterate::new(settings, lower, upper, x, eval, problem.equality_count());
 
     let stop = loop {
-        if should_stop() {
-            it.kkt = f64::INFINITY;
-            break StopReason::Cancelled;
+        match watch(&it.x, &it.eval) {
+            Watch::Continue => {}
+            Watch::Cancel => {
+                it.kkt = f64::INFINITY;
+                break StopReason::Cancelled;
+            }
+            Watch::Halt => break StopReason::Halted,
         }
         let Some(deriv) = it.derivatives(&ev) else {
             it.kkt = f64::INFINITY;
@@ -135,7 +168,7 @@ pub fn minimise_with_stop<P: Problem + ?Sized, F: Fn() -> bool>(
         &it.nu,
         it.kkt,
         it.iterations,
-        ev.count(),
+        (ev.count(), ev.gradient_count()),
         stop,
         it.diag,
     )
@@ -152,6 +185,7 @@ fn unstarted(x0: &[f64], n: usize, m: usize, settings: &SqpSettings) -> SqpResul
         bound_multipliers: vec![0.0; n],
         iterations: 0,
         evaluations: 0,
+        gradient_evaluations: 0,
         stop: StopReason::Converged,
         kkt_residual: f64::INFINITY,
         feasibility: f64::NAN,
@@ -201,7 +235,7 @@ fn finish(
     nu: &DVector<f64>,
     kkt: f64,
     iterations: usize,
-    evaluations: usize,
+    (evaluations, gradient_evaluations): (usize, usize),
     stop: StopReason,
     diagnostics: SqpDiagnostics,
 ) -> SqpResult {
@@ -214,6 +248,7 @@ fn finish(
     out.kkt_residual = kkt;
     out.iterations = iterations;
     out.evaluations = evaluations;
+    out.gradient_evaluations = gradient_evaluations;
     out.stop = stop;
     out.diagnostics = diagnostics;
     out

@@ -16,6 +16,7 @@
 
 mod any;
 mod assemble;
+pub mod basin;
 pub mod error;
 pub mod families;
 pub mod flight;

@@ -19,7 +19,10 @@ use std::sync::Mutex;
 
 use super::flight::FlightProblem;
 use super::method::SearchMethod;
-use crate::optimise::{mesh_points, minimise_with_cancel, SqpResult, SqpSettings, StopReason};
+use super::basin::FoundMinima;
+use crate::optimise::{
+    mesh_points, minimise_watched, minimise_with_cancel, SqpResult, SqpSettings, StopReason, Watch,
+};
 
 /// Mesh points per free variable `k` a study may ask for (`k^n` starts:
 /// 10⁷ at k = 10 with all seven variables free).
@@ -143,6 +146,14 @@ pub struct RunOutcome {
     /// Projected KKT residual at `x` (scaled units; ∞ if unknown).
     #[serde(default, deserialize_with = "null_as_infinity")]
     pub kkt_residual: f64,
+    /// Exact gradients taken (none with finite differences).
+    #[serde(default)]
+    pub gradients: usize,
+    /// Stopped early in the basin of the minimum that start found
+    /// ([`super::basin`]); `x`, `objective`, `constraints` and
+    /// `kkt_residual` are then that minimum's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joined: Option<usize>,
 }
 
 // JSON has no NaN or ∞, so serde_json writes them as `null`; a checkpoint
@@ -175,6 +186,26 @@ impl RunOutcome {
             evaluations: r.evaluations,
             stop: format!("{:?}", r.stop),
             kkt_residual: r.kkt_residual,
+            gradients: r.gradient_evaluations,
+            joined: None,
+        }
+    }
+
+    /// A start whose run was halted in the basin of `minimum`: it reached it.
+    fn joined(start: usize, x0: Vec<f64>, r: SqpResult, minimum: &RunOutcome) -> RunOutcome {
+        RunOutcome {
+            start,
+            x0,
+            x: minimum.x.clone(),
+            objective: minimum.objective,
+            constraints: minimum.constraints.clone(),
+            converged: true,
+            iterations: r.iterations,
+            evaluations: r.evaluations,
+            stop: "Joined".into(),
+            kkt_residual: minimum.kkt_residual,
+            gradients: r.gradient_evaluations,
+            joined: Some(minimum.start),
         }
     }
 }
@@ -246,6 +277,46 @@ pub fn run_starts(
             outcome
         })
         .collect()
+}
+
+/// As [`run_starts`], but one start after another, each stopping early
+/// once it is in the basin of a minimum an earlier one converged to
+/// ([`super::basin`]; minima closer than `dedupe` count as one).
+pub fn run_starts_joining(
+    problem: &FlightProblem,
+    starts: &[(usize, Vec<f64>)],
+    settings: &SqpSettings,
+    cancel: &AtomicBool,
+    progress: &Progress,
+    physical_cost: &(dyn Fn(f64) -> f64 + Sync),
+    dedupe: f64,
+) -> Vec<RunOutcome> {
+    let mut found = FoundMinima::default();
+    let mut outcomes = Vec::with_capacity(starts.len());
+    for (index, x0) in starts {
+        let mut basin: Option<RunOutcome> = None;
+        let r = minimise_watched(problem, x0, settings, |x, _| {
+            if cancel.load(Ordering::Relaxed) {
+                return Watch::Cancel;
+            }
+            basin = found.basin_of(x).cloned();
+            if basin.is_some() {
+                Watch::Halt
+            } else {
+                Watch::Continue
+            }
+        });
+        let outcome = match (&r.stop, &basin) {
+            (StopReason::Halted, Some(minimum)) => {
+                RunOutcome::joined(*index, x0.clone(), r, minimum)
+            }
+            _ => RunOutcome::from_sqp(*index, x0.clone(), r),
+        };
+        progress.finished(outcome.converged.then(|| physical_cost(outcome.objective)));
+        found.learn(&outcome, dedupe);
+        outcomes.push(outcome);
+    }
+    outcomes
 }
 
 /// Distinct converged end points, lowest objective first: a point within

@@ -15,7 +15,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub use super::error::{BirdError, StudyError};
 use super::flight::FlightProblem;
 use super::multistart::{
-    distinct_candidates, max_distance, run_starts, start_mesh, Progress, RunOutcome, SearchSettings,
+    distinct_candidates, max_distance, run_starts, run_starts_joining, start_mesh, Progress, RunOutcome,
+    SearchSettings,
 };
 use super::results::{PointResult, StudyResults, RESULTS_SCHEMA_VERSION};
 use super::spec::{apply_bird_overrides, PointSpec, StudySpec};
@@ -215,14 +216,26 @@ fn search(
             let range = c * CHUNK..((c + 1) * CHUNK).min(plan.mesh.len());
             let starts: Vec<(usize, Vec<f64>)> = range.map(|i| (i, plan.mesh[i].clone())).collect();
             let scale_back = move |objective: f64| objective * weight;
-            let outcomes = run_starts(
-                &problem,
-                &starts,
-                &settings.search_sqp,
-                control.cancel,
-                &progress,
-                &scale_back,
-            );
+            let outcomes = if plan.point.spec.search.early_stop {
+                run_starts_joining(
+                    &problem,
+                    &starts,
+                    &settings.search_sqp,
+                    control.cancel,
+                    &progress,
+                    &scale_back,
+                    settings.dedupe_tolerance,
+                )
+            } else {
+                run_starts(
+                    &problem,
+                    &starts,
+                    &settings.search_sqp,
+                    control.cancel,
+                    &progress,
+                    &scale_back,
+                )
+            };
             if cancelled() {
                 return Err(StudyError::Cancelled);
             }
