@@ -203,8 +203,7 @@ impl WingModel {
                 ]
             });
             let arm_path: [D; 3] = three(|a| e * c_wing[1][a]);
-            let hand_path: [D; 3] =
-                three(|a| e * cs * c_wing[1][a] + e * ss * c_wing[2][a]);
+            let hand_path: [D; 3] = three(|a| e * cs * c_wing[1][a] + e * ss * c_wing[2][a]);
             paths.push((arm_path, hand_path, c_wing));
             poses.push(Pose {
                 e,
@@ -227,9 +226,7 @@ impl WingModel {
         for n in 0..n_t {
             let (prev, next) = (&paths[(n + n_t - 1) % n_t], &paths[(n + 1) % n_t]);
             let c = &paths[n].2;
-            let rate = |a: [D; 3], b: [D; 3]| -> [D; 3] {
-                three(|k| (b[k] - a[k]) * half_rate)
-            };
+            let rate = |a: [D; 3], b: [D; 3]| -> [D; 3] { three(|k| (b[k] - a[k]) * half_rate) };
             let (arm_rate, hand_rate) = (rate(prev.0, next.0), rate(prev.1, next.1));
             let to_wing = |v: [D; 3]| -> [D; 3] {
                 three(|i| c[i][0] * v[0] + c[i][1] * v[1] + c[i][2] * v[2])
@@ -237,8 +234,7 @@ impl WingModel {
             let arm_per_lever = to_wing(arm_rate);
             let hand_rate3 = to_wing(hand_rate);
             let arm_offset: [D; 3] = three(|i| c[i][0] * speed);
-            let wrist_velocity: [D; 3] =
-                three(|i| arm_offset[i] + arm_per_lever[i] * wrist);
+            let wrist_velocity: [D; 3] = three(|i| arm_offset[i] + arm_per_lever[i] * wrist);
             let pose = &mut poses[n];
             let (cs, ss) = (pose.cos_sigma, pose.sin_sigma);
             let rotate = |u: [D; 3]| [u[0], cs * u[1] + ss * u[2], cs * u[2] - ss * u[1]];

@@ -81,7 +81,9 @@ pub(crate) struct QpInput<'a> {
 }
 
 /// How the plain QP subproblem is solved (the elastic one always by Clarabel).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum QpMethod {
     /// The dense dual active-set method (`qp/active_set.rs`), falling back

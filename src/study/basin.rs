@@ -68,8 +68,7 @@ impl FoundMinima {
                 .iter()
                 .all(|(m, _)| max_distance(&m.x, &outcome.x) > dedupe);
         if new {
-            self.minima
-                .push((outcome.clone(), active_set(&outcome.x)));
+            self.minima.push((outcome.clone(), active_set(&outcome.x)));
         }
     }
 }

@@ -14,7 +14,7 @@ use crate::model::named::parse_by_name;
 use crate::optimise::QpMethod;
 
 /// How the SQP gets the gradient of the cost and of the balance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum Derivatives {
     /// Exact, from the model's dual-number gradient
@@ -41,7 +41,7 @@ impl Derivatives {
 parse_by_name!(Derivatives, "derivatives", name);
 
 /// The methods of one study's search (`--set search.*`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SearchMethod {
     /// Gradients of the flight problem.
     pub derivatives: Derivatives,

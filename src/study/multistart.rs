@@ -17,9 +17,9 @@ use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
+use super::basin::FoundMinima;
 use super::flight::FlightProblem;
 use super::method::SearchMethod;
-use super::basin::FoundMinima;
 use crate::optimise::{
     mesh_points, minimise_watched, minimise_with_cancel, SqpResult, SqpSettings, StopReason, Watch,
 };
@@ -29,7 +29,7 @@ use crate::optimise::{
 pub const POINTS_PER_VARIABLE: (usize, usize) = (1, 10);
 
 /// Settings of the multi-start search and refinement.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SearchSettings {
     /// Mesh points per free variable `k` (thesis: 4).
     pub points_per_variable: usize,
@@ -121,7 +121,7 @@ fn stationary(r: &SqpResult) -> bool {
 }
 
 /// The end of one SQP run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct RunOutcome {
     /// Index of the start in the mesh (or of the candidate, for refinements).
     pub start: usize,

@@ -15,8 +15,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub use super::error::{BirdError, StudyError};
 use super::flight::FlightProblem;
 use super::multistart::{
-    distinct_candidates, max_distance, run_starts, run_starts_joining, start_mesh, Progress, RunOutcome,
-    SearchSettings,
+    distinct_candidates, max_distance, run_starts, run_starts_joining, start_mesh, Progress,
+    RunOutcome, SearchSettings,
 };
 use super::results::{PointResult, StudyResults, RESULTS_SCHEMA_VERSION};
 use super::spec::{apply_bird_overrides, PointSpec, StudySpec};
@@ -29,7 +29,7 @@ use crate::model::{Bird, WingModel};
 pub const FEASIBILITY: f64 = 1e-5;
 
 /// The finished runs of one unit.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct UnitRecord {
     /// The SQP outcomes, in start order.
     pub outcomes: Vec<RunOutcome>,
@@ -134,7 +134,9 @@ fn plan_points(
         .collect()
 }
 
-fn search_settings(spec: &StudySpec) -> SearchSettings {
+/// The settings of `spec`'s multi-start search and refinement (its mesh,
+/// SQP tolerances and limits, and its search methods).
+pub fn search_settings(spec: &StudySpec) -> SearchSettings {
     SearchSettings::default().with_method(spec.points_per_variable, &spec.search)
 }
 
@@ -433,6 +435,7 @@ fn study_results(spec: &StudySpec, plans: &[PointPlan], points: Vec<PointResult>
         points,
         summary,
         wake: None,
+        provenance: None,
     }
 }
 
