@@ -7,6 +7,9 @@ use std::time::{Duration, Instant};
 use super::error::{CliError, CliResult};
 use super::output::print_json;
 use crate::model::{Bird, EvalOptions, FlightCondition, Kinematics, Resolution, WingModel};
+use crate::study::method::SearchMethod;
+
+mod studies;
 
 /// What to benchmark.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -22,6 +25,9 @@ pub enum BenchTarget {
     /// (k = 3) on all threads against the same 5 points run one by one on
     /// one thread each.
     Sweep,
+    /// Every optimisation study at reduced settings (2 mesh points per
+    /// variable): wall time and model evaluations of each.
+    Studies,
 }
 
 /// Arguments of `wingbeat bench`.
@@ -36,6 +42,14 @@ pub struct BenchArgs {
     /// Seconds to spend measuring (eval only), 0.1–600.
     #[arg(long, default_value_t = 3.0)]
     pub seconds: f64,
+    /// Optimise and studies: also run with the search methods before the
+    /// fast search (finite differences, Clarabel, no early stopping) and
+    /// print the speed-up, side by side in one run.
+    #[arg(long)]
+    pub compare: bool,
+    /// Studies: only this study (repeatable; default every optimisation study).
+    #[arg(long, value_name = "STUDY")]
+    pub only: Vec<String>,
 }
 
 /// Thesis Table 4 minimum-power kinematics, the benchmark workload.
@@ -63,6 +77,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
         BenchTarget::Optimise => bench_optimise(args),
         BenchTarget::Wake => bench_wake(args),
         BenchTarget::Sweep => bench_sweep(args),
+        BenchTarget::Studies => studies::bench_studies(args),
     }
 }
 
@@ -116,13 +131,21 @@ fn bench_eval(args: &BenchArgs) -> CliResult {
     }
 }
 
-fn bench_optimise(args: &BenchArgs) -> CliResult {
+/// `min-power-cruise` at its defaults with `search` (the study's own
+/// methods if `None`): its results and wall time.
+fn optimise_once(
+    search: Option<SearchMethod>,
+    label: &str,
+) -> CliResult<(crate::study::results::StudyResults, f64)> {
     use crate::study::run::{run_study, NoCheckpoints, RunControl};
     use std::sync::atomic::AtomicBool;
-    let spec = crate::preset::study::load("min-power-cruise")?;
+    let mut spec = crate::preset::study::load("min-power-cruise")?;
+    if let Some(method) = search {
+        spec.search = method;
+    }
     let resolve = crate::preset::bird::resolve;
     let cancel = AtomicBool::new(false);
-    let display = super::progress::ProgressDisplay::new("bench optimise");
+    let display = super::progress::ProgressDisplay::new(label);
     let report = |u: crate::study::run::ProgressUpdate| display.update(&u);
     let control = RunControl {
         cancel: &cancel,
@@ -134,8 +157,35 @@ fn bench_optimise(args: &BenchArgs) -> CliResult {
         run_study(&spec, &resolve, &control).map_err(|e| CliError::Failure(e.to_string()))?;
     let wall = t.elapsed().as_secs_f64();
     display.finish();
+    Ok((results, wall))
+}
+
+fn bench_optimise(args: &BenchArgs) -> CliResult {
+    let (results, wall) = optimise_once(None, "bench optimise")?;
+    let previous = if args.compare {
+        Some(optimise_once(
+            Some(SearchMethod::previous()),
+            "bench optimise (previous methods)",
+        )?)
+    } else {
+        None
+    };
     let p = &results.points[0];
     let threads = rayon::current_num_threads();
+    let per_start = |r: &crate::study::results::StudyResults| {
+        let s = &r.points[0].starts;
+        s.evaluations as f64 / s.total.max(1) as f64
+    };
+    let previous_json = previous.as_ref().map(|(r, w)| {
+        let q = &r.points[0];
+        json!({
+            "wall_s": w,
+            "converged_starts": q.starts.converged,
+            "families": q.families.len(),
+            "global_power_w": q.global.as_ref().map(|g| g.power_w),
+            "search_evaluations_per_start": per_start(r),
+        })
+    });
     if args.json {
         print_json(&json!({
             "benchmark": "optimise",
@@ -146,16 +196,31 @@ fn bench_optimise(args: &BenchArgs) -> CliResult {
             "solutions": p.solutions.len(),
             "families": p.families.len(),
             "global_power_w": p.global.as_ref().map(|g| g.power_w),
+            "search_evaluations_per_start": per_start(&results),
+            "search_gradients": p.starts.gradients,
+            "previous": previous_json,
+            "speedup": previous.as_ref().map(|(_, w)| w / wall),
             "workload": "min-power-cruise at defaults (4096 starts, search 8 × 64, solutions 32 × 400)",
         }))
     } else {
         println!(
-            "optimise: min-power-cruise in {wall:.1} s on {threads} threads ({} starts, {} converged; {} solutions in {} families)",
+            "optimise: min-power-cruise in {wall:.1} s on {threads} threads ({} starts, {} converged, {:.1} evaluations per start; {} solutions in {} families)",
             p.starts.total,
             p.starts.converged,
+            per_start(&results),
             p.solutions.len(),
             p.families.len()
         );
+        if let Some((r, w)) = &previous {
+            let q = &r.points[0];
+            println!(
+                "previous methods: {w:.1} s ({} converged, {:.1} evaluations per start; {} families); speed-up {:.2}×",
+                q.starts.converged,
+                per_start(r),
+                q.families.len(),
+                w / wall
+            );
+        }
         Ok(())
     }
 }

@@ -114,6 +114,8 @@ pub(super) fn assemble_point(
             total: search.len(),
             converged: search.iter().filter(|o| o.converged).count(),
             refined: refined.len(),
+            evaluations: search.iter().map(|o| o.evaluations).sum(),
+            gradients: search.iter().map(|o| o.gradients).sum(),
         },
         families: family_reports(&families, &solutions),
         envelopes: envelope_reports(&solutions, &costs),

@@ -146,6 +146,13 @@ pub struct StartCounts {
     pub converged: usize,
     /// Distinct coarse end points refined at full resolution.
     pub refined: usize,
+    /// Model evaluations of the search, over every start (finite
+    /// differences and line searches included; docs/performance.md).
+    #[serde(default)]
+    pub evaluations: usize,
+    /// Exact gradients the search took (0 with finite differences).
+    #[serde(default)]
+    pub gradients: usize,
 }
 
 /// Everything found at one sweep point.

@@ -1,0 +1,165 @@
+//! The fast search (exact gradients, the active-set QP, early stopping; the
+//! defaults) finds the same minima as the methods before it
+//! (`search.derivatives=finite-difference`, `search.qp=clarabel`,
+//! `search.early_stop=false`) on the chapter-5 studies at reduced settings,
+//! and its results are bit-identical for any number of threads
+//! (docs/performance.md).
+
+use std::sync::atomic::AtomicBool;
+use wingbeat::model::Variable;
+use wingbeat::preset;
+use wingbeat::study::results::{PointResult, Solution, StudyResults};
+use wingbeat::study::run::{run_study, NoCheckpoints, RunControl};
+
+/// Reduced settings: 2 mesh points per variable, a coarse final resolution.
+const SMALL: &[&str] = &[
+    "mesh.points_per_variable=2",
+    "resolution.elements=16",
+    "resolution.timesteps=100",
+];
+
+/// The methods before the fast search.
+const PREVIOUS: &[&str] = &[
+    "search.derivatives=finite-difference",
+    "search.qp=clarabel",
+    "search.early_stop=false",
+];
+
+/// One study of each chapter-5 kind, one part each (parts dropped), a few points.
+const STUDIES: &[(&str, &[&str])] = &[
+    ("min-power-cruise", &["mesh.points_per_variable=3"]),
+    ("cruise-speed-sweep", &["speeds=4,12,20"]),
+    (
+        "acceleration",
+        &["speeds=12", "axes.acceleration_ms2=-2.4525,2.4525"],
+    ),
+    ("climb", &["speeds=12", "axes.descent_deg=-15,15"]),
+];
+
+/// Relative tolerance on the power of the global minimum and of each
+/// family's best. Both methods stop the final refinement at the same
+/// projected KKT residual (1e-6 in scaled cost per scaled variable), and the
+/// minima lie in flat valleys: at these reduced settings the two end points
+/// sit up to 3e-4 apart (scaled) and their powers up to 2e-5 apart, in
+/// either direction (each method is sometimes the lower). 5e-5 is 2.5× that
+/// spread and still 10× below the separation of the closest distinct
+/// families here (5e-4, min-power-cruise's second and third). The issue's
+/// 1e-5 is checked by hand at defaults (docs/performance.md).
+const POWER_RTOL: f64 = 5e-5;
+
+/// Tolerance on the global minimum's kinematics, in variables scaled by
+/// their thesis Table 2 bounds (the rule).
+const KINEMATICS_TOL: f64 = 1e-3;
+
+fn run(study: &str, sets: &[&str], method: &[&str], threads: usize) -> StudyResults {
+    let all: Vec<String> = SMALL
+        .iter()
+        .chain(sets)
+        .chain(method)
+        .map(|s| s.to_string())
+        .collect();
+    let (mut spec, _) =
+        preset::study::build(study, None, &all).unwrap_or_else(|e| panic!("{study}: {e}"));
+    spec.parts.clear();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads);
+    let never = AtomicBool::new(false);
+    pool.build()
+        .unwrap()
+        .install(|| {
+            let control = RunControl {
+                progress: &|_| {},
+                cancel: &never,
+                checkpoints: &NoCheckpoints,
+            };
+            run_study(&spec, &preset::bird::resolve, &control)
+        })
+        .unwrap_or_else(|e| panic!("{study}: {e}"))
+}
+
+fn relative(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// The largest difference in the kinematics of `a` and `b`, each variable
+/// scaled by its Table 2 bounds.
+fn kinematics_distance(a: &Solution, b: &Solution) -> f64 {
+    let values = |s: &Solution| {
+        [
+            (Variable::SpeedMs, s.speed_ms),
+            (Variable::FrequencyHz, s.frequency_hz),
+            (Variable::ElevationDeg, s.elevation_deg),
+            (Variable::PronationDeg, s.pronation_deg),
+            (Variable::StrokePlaneDeg, s.stroke_plane_deg),
+            (Variable::Extension, s.extension),
+            (Variable::DownstrokeRatio, s.downstroke_ratio),
+        ]
+    };
+    values(a)
+        .iter()
+        .zip(values(b))
+        .map(|((v, x), (_, y))| {
+            let (lo, hi) = v.default_bounds();
+            (x - y).abs() / (hi - lo)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Where `fast` and `previous` disagree beyond the tolerances (empty if
+/// they agree); prints the differences either way.
+fn disagreements(study: &str, fast: &PointResult, previous: &PointResult) -> Vec<String> {
+    let at = format!("{study} point {} {:?}", fast.index, fast.condition.axes);
+    let (Some(f), Some(p)) = (&fast.global, &previous.global) else {
+        return vec![format!("{at}: a global minimum is missing")];
+    };
+    let powers = |r: &PointResult| r.families.iter().map(|f| f.power_w).collect::<Vec<_>>();
+    let (pf, pp) = (powers(fast), powers(previous));
+    let global = (f.power_w - p.power_w) / p.power_w;
+    let d = kinematics_distance(f, p);
+    eprintln!("{at}: global ΔP/P = {global:.2e}, Δx = {d:.2e}; families {pf:?} vs {pp:?}");
+    let mut wrong = Vec::new();
+    if global.abs() > POWER_RTOL {
+        wrong.push(format!(
+            "{at}: global power {} W vs {} W",
+            f.power_w, p.power_w
+        ));
+    }
+    if d > KINEMATICS_TOL {
+        wrong.push(format!("{at}: global kinematics differ by {d}"));
+    }
+    let same_family_powers = pf.len() == pp.len()
+        && pf
+            .iter()
+            .zip(&pp)
+            .all(|(a, b)| relative(*a, *b) <= POWER_RTOL);
+    if !same_family_powers {
+        wrong.push(format!("{at}: families {pf:?} W vs {pp:?} W"));
+    }
+    wrong
+}
+
+#[test]
+fn the_fast_search_finds_the_same_families_and_minima_as_the_previous_methods() {
+    let mut wrong = Vec::new();
+    for (study, sets) in STUDIES {
+        let fast = run(study, sets, &[], 2);
+        let previous = run(study, sets, PREVIOUS, 2);
+        assert_eq!(fast.points.len(), previous.points.len());
+        for (f, p) in fast.points.iter().zip(&previous.points) {
+            wrong.extend(disagreements(study, f, p));
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+#[test]
+fn the_fast_search_is_bit_identical_for_one_and_two_threads() {
+    for (study, sets) in &STUDIES[..2] {
+        let one = run(study, sets, &[], 1);
+        let two = run(study, sets, &[], 2);
+        assert_eq!(
+            serde_json::to_value(&one.points).unwrap(),
+            serde_json::to_value(&two.points).unwrap(),
+            "{study}"
+        );
+    }
+}
