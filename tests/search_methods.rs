@@ -1,7 +1,6 @@
-//! The fast search (exact gradients, the active-set QP, early stopping; the
-//! defaults) finds the same minima as the methods before it
-//! (`search.derivatives=finite-difference`, `search.qp=clarabel`,
-//! `search.early_stop=false`) on the chapter-5 studies at reduced settings,
+//! The default search (the active-set QP and early stopping, with finite
+//! differences) finds the same minima as the methods before it
+//! (`search.qp=clarabel`, `search.early_stop=false`) on the chapter-5 studies at reduced settings,
 //! and its results are bit-identical for any number of threads
 //! (docs/performance.md).
 
@@ -38,8 +37,8 @@ const STUDIES: &[(&str, &[&str])] = &[
 
 /// Relative tolerance on the power of the global minimum and of each
 /// family's best. Both methods stop the final refinement at the same
-/// projected KKT residual (1e-6 in scaled cost per scaled variable), and the
-/// minima lie in flat valleys: at these reduced settings the two end points
+/// projected KKT residual (`KKT_TOLERANCE` = 1e-2 in scaled cost per scaled
+/// variable, docs/model.md "SQP method"), and the minima lie in flat valleys: at these reduced settings the two end points
 /// sit up to 3e-4 apart (scaled) and their powers up to 2e-5 apart, in
 /// either direction (each method is sometimes the lower). 5e-5 is 2.5× that
 /// spread and still 10× below the separation of the closest distinct

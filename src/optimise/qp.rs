@@ -88,9 +88,12 @@ pub(crate) struct QpInput<'a> {
 pub enum QpMethod {
     /// The dense dual active-set method (`qp/active_set.rs`), falling back
     /// to Clarabel if it fails: exact, and ≈ 100× cheaper on these sizes.
-    #[default]
+    /// The flight problem's default (`search.qp`, docs/performance.md).
     ActiveSet,
-    /// Clarabel's interior-point method (the method before the active set).
+    /// Clarabel's interior-point method: the general solver's default (the
+    /// active set changes how two of `tests/robustness.rs`'s pathological
+    /// problems end, a noisy objective and an equality scaled by 1e100).
+    #[default]
     Clarabel,
 }
 

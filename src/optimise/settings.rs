@@ -64,8 +64,8 @@ pub struct SqpSettings {
     /// residual or ‖c‖∞ halved relative to its best so far, or a merit
     /// decrease above 1e-8 relative). Default 10.
     pub stall_iterations: usize,
-    /// How the QP subproblems are solved. Default
-    /// [`QpMethod::ActiveSet`].
+    /// How the QP subproblems are solved. Default [`QpMethod::Clarabel`];
+    /// the flight problem picks [`QpMethod::ActiveSet`] (`search.qp`).
     #[serde(default)]
     pub qp_method: QpMethod,
 }
@@ -83,7 +83,7 @@ impl Default for SqpSettings {
             max_backtracks: 30,
             forward_differences: false,
             stall_iterations: 10,
-            qp_method: QpMethod::ActiveSet,
+            qp_method: QpMethod::Clarabel,
         }
     }
 }

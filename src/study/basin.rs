@@ -1,5 +1,5 @@
 //! Early stopping of mesh starts that enter the basin of a minimum already
-//! found (`search.early_stop`, docs/studies.md "How the search is made fast").
+//! found (`search.early_stop`, docs/performance.md).
 //!
 //! The mesh stays the set of starts (thesis §4.3.4): every start is run,
 //! but a chunk's starts run one after another, and a start stops as soon as

@@ -1,5 +1,5 @@
-//! How the multi-start search reaches its minima (docs/studies.md, "How the
-//! search is made fast"): the derivatives of the flight problem, the QP
+//! How the multi-start search reaches its minima (docs/performance.md): the
+//! derivatives of the flight problem, the QP
 //! solver of the SQP subproblems, and whether a start stops early once it
 //! has entered the basin of a minimum its chunk already found. Every choice
 //! keeps the thesis's mesh as the set of starts and the same minima; the
@@ -52,10 +52,13 @@ pub struct SearchMethod {
 }
 
 impl Default for SearchMethod {
-    /// Exact derivatives, the active-set QP, early stopping.
+    /// Finite differences, the active-set QP, early stopping. Exact
+    /// derivatives are not the default: on `cruise-speed-sweep` at 4 m/s
+    /// with 2 mesh points per variable they miss the global minimum
+    /// (52.74 W) that finite differences find (docs/performance.md).
     fn default() -> Self {
         SearchMethod {
-            derivatives: Derivatives::Exact,
+            derivatives: Derivatives::FiniteDifference,
             qp: QpMethod::ActiveSet,
             early_stop: true,
         }
