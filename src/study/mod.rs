@@ -16,10 +16,12 @@
 
 mod any;
 mod assemble;
+pub mod basin;
 pub mod error;
 pub mod families;
 pub mod flight;
 pub mod headline;
+pub mod method;
 pub mod multistart;
 pub mod parse;
 pub mod replay;
