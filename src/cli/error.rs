@@ -12,9 +12,12 @@ use crate::job::merge::MergeError;
 use crate::job::JobError;
 use crate::preset::BuildError;
 use crate::preset::PresetError;
+use crate::session::output::OutputError;
 use crate::session::SessionError;
 use crate::study::error::ErrorKind;
 
+/// Exit code of success (also of a command whose reader closed its output).
+pub const SUCCESS: i32 = 0;
 /// Exit code of bad input (and a session that is not there).
 pub const BAD_INPUT: i32 = 2;
 /// Exit code of every other failure.
@@ -37,6 +40,9 @@ pub enum CliError {
     Export(ExportError),
     /// A job could not be planned or did not finish.
     Job(JobError),
+    /// An output could not be written (the path refused: exit code 2; the
+    /// write failed: 1; standard output closed by its reader: 0, quietly).
+    Output(OutputError),
 }
 
 impl CliError {
@@ -49,7 +55,16 @@ impl CliError {
             CliError::Preset(e) => preset_code(e),
             CliError::Export(e) => export_code(e),
             CliError::Job(e) => job_code(e),
+            CliError::Output(e) if e.is_closed_pipe() => SUCCESS,
+            CliError::Output(e) if e.is_bad_input() => BAD_INPUT,
+            CliError::Output(_) => FAILURE,
         }
+    }
+
+    /// True when standard output was closed by its reader (`… | head`):
+    /// the command ends with success and says nothing.
+    pub fn is_closed_pipe(&self) -> bool {
+        matches!(self, CliError::Output(e) if e.is_closed_pipe())
     }
 }
 
@@ -59,7 +74,8 @@ fn session_code(e: &SessionError) -> i32 {
         | SessionError::Ambiguous { .. }
         | SessionError::AlreadyExists { .. }
         | SessionError::InvalidName { .. }
-        | SessionError::NotASession { .. } => BAD_INPUT,
+        | SessionError::NotASession { .. }
+        | SessionError::Busy { .. } => BAD_INPUT,
         _ => FAILURE,
     }
 }
@@ -119,6 +135,7 @@ fn job_code(e: &JobError) -> i32 {
         | JobError::OutOfRange { .. }
         | JobError::ResumeNeedsSession
         | JobError::ResumeTakesSettings
+        | JobError::ResumeOtherStudy { .. }
         | JobError::ResumePartialMerge { .. }
         | JobError::StillRunning { .. }
         | JobError::Shard(_)
@@ -133,7 +150,6 @@ fn job_code(e: &JobError) -> i32 {
         JobError::WorkerWithoutSession
         | JobError::Wake(_)
         | JobError::Cancelled { .. }
-        | JobError::WakeSourceCancelled
         | JobError::Histories(_)
         | JobError::NoWakeSolution
         | JobError::WorkerGone { .. }
@@ -149,6 +165,7 @@ impl fmt::Display for CliError {
             CliError::Preset(e) => e.fmt(f),
             CliError::Export(e) => e.fmt(f),
             CliError::Job(e) => e.fmt(f),
+            CliError::Output(e) => e.fmt(f),
         }
     }
 }
@@ -168,6 +185,12 @@ impl From<SessionError> for CliError {
 impl From<ExportError> for CliError {
     fn from(e: ExportError) -> Self {
         CliError::Export(e)
+    }
+}
+
+impl From<OutputError> for CliError {
+    fn from(e: OutputError) -> Self {
+        CliError::Output(e)
     }
 }
 

@@ -7,7 +7,7 @@ use clap::Args;
 use std::path::{Path, PathBuf};
 
 use super::error::{CliError, CliResult};
-use super::output::write_file_atomic;
+use super::output::{check_user_output, report_written, write_user_output};
 use crate::export::document::{sidecar_bytes, sidecar_path, ExportInfo};
 use crate::export::{self, tables, ExportError, Format, FrameChoice, PictureOptions, What};
 use crate::job::histories::stored_or_replayed;
@@ -28,10 +28,14 @@ pub struct ExportArgs {
     /// File format.
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
-    /// Output file (default: `exports/WHAT[-ID].EXT` in the session directory;
-    /// for `--what tables --format csv`, a directory for one file per table).
-    #[arg(long)]
+    /// Output file, `-` for standard output (default: `exports/WHAT[-ID].EXT`
+    /// in the session directory; for `--what tables --format csv`, a
+    /// directory for one file per table). An existing file needs --force.
+    #[arg(long, value_hint = clap::ValueHint::AnyPath)]
     pub out: Option<PathBuf>,
+    /// Overwrite existing regular files given by --out.
+    #[arg(long)]
+    pub force: bool,
     /// With `--what tables`: only this table (see `wingbeat show SESSION --json`).
     #[arg(long)]
     pub table: Option<String>,
@@ -50,58 +54,113 @@ fn create_dir(dir: &Path) -> CliResult {
         .map_err(|e| CliError::Failure(format!("cannot create {}: {e}", dir.display())))
 }
 
-/// Writes the study's tables: one CSV file each (into a directory, each
-/// with its sidecar), or one JSON file.
+/// Where an export goes: the path the user gave (`-` for standard output,
+/// an existing file only with `--force`), or wingbeat's own default in the
+/// session's `exports/` (replaced atomically, like every session file).
+enum Destination {
+    /// `--out PATH`.
+    Given(PathBuf),
+    /// `SESSION/exports/NAME`.
+    Default(PathBuf),
+}
+
+impl Destination {
+    /// Writes the export, then (unless it went to standard output) its
+    /// sidecar `PATH.meta.json` carrying `sidecar`'s info
+    /// (docs/formats.md), then reports the export's path.
+    fn write(&self, bytes: &[u8], sidecar: Option<&ExportInfo>, force: bool) -> CliResult {
+        match self {
+            Destination::Given(path) => {
+                write_user_output(path, bytes, force)?;
+                if let Some(info) = sidecar.filter(|_| path.as_os_str() != "-") {
+                    let meta = sidecar_bytes(info, path)?;
+                    write_user_output(&sidecar_path(path), &meta, force)?;
+                }
+                report_written(path)
+            }
+            Destination::Default(path) => {
+                if let Some(dir) = path.parent() {
+                    create_dir(dir)?;
+                }
+                session::write_atomic(path, bytes)?;
+                if let Some(info) = sidecar {
+                    session::write_atomic(&sidecar_path(path), &sidecar_bytes(info, path)?)?;
+                }
+                outln!("{}", path.display())
+            }
+        }
+    }
+}
+
+/// Writes the study's tables: one CSV file each with its sidecar (into a
+/// directory; one table to standard output with `--out -`), or one JSON
+/// file.
 fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliResult {
     let tables = tables::select(results, args.table.as_deref())?;
     let default_dir = s.path().join(names::EXPORTS_DIR);
     let info = ExportInfo::new(s, results, What::Tables, args.format, None);
     match args.format {
         Format::Json => {
-            let path = args
-                .out
-                .clone()
-                .unwrap_or_else(|| default_dir.join("tables.json"));
-            if let Some(dir) = path.parent() {
-                create_dir(dir)?;
-            }
-            write_file_atomic(&path, &tables::tables_json(&tables, &info)?)?;
-            println!("{}", path.display());
+            let to = match &args.out {
+                Some(p) => Destination::Given(p.clone()),
+                None => Destination::Default(default_dir.join("tables.json")),
+            };
+            to.write(&tables::tables_json(&tables, &info)?, None, args.force)
         }
-        Format::Csv => {
-            let dir = args.out.clone().unwrap_or(default_dir);
-            create_dir(&dir)?;
-            for t in tables {
-                let path = dir.join(format!("{}.csv", t.name));
-                let info = ExportInfo {
-                    table: Some(t.name.clone()),
-                    ..info.clone()
-                };
-                write_file_atomic(&path, &tables::table_csv(t)?)?;
-                write_file_atomic(&sidecar_path(&path), &sidecar_bytes(&info, &path)?)?;
-                println!("{}", path.display());
+        Format::Csv => match &args.out {
+            Some(out) if out.as_os_str() == "-" => match tables.as_slice() {
+                [one] => Destination::Given(out.clone()).write(
+                    &tables::table_csv(one)?,
+                    None,
+                    args.force,
+                ),
+                _ => Err(CliError::BadInput(format!(
+                    "--out - writes one CSV table: give --table NAME (this session's tables: {}) or --format json",
+                    tables.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(", ")
+                ))),
+            },
+            given => {
+                let dir = given.clone().unwrap_or(default_dir);
+                create_dir(&dir)?;
+                for t in &tables {
+                    let path = dir.join(format!("{}.csv", t.name));
+                    let to = match given {
+                        Some(_) => Destination::Given(path),
+                        None => Destination::Default(path),
+                    };
+                    let info = ExportInfo {
+                        table: Some(t.name.clone()),
+                        ..info.clone()
+                    };
+                    to.write(&tables::table_csv(t)?, Some(&info), args.force)?;
+                }
+                Ok(())
             }
-        }
+        },
         Format::Vtk => {
-            return Err(
-                ExportError::Unsupported("--format vtk applies to --what wake and field").into(),
-            )
+            Err(ExportError::Unsupported("--format vtk applies to --what wake and field").into())
         }
     }
-    Ok(())
 }
 
 /// Run `wingbeat export`: write the file and print its path on stdout.
 pub fn run(args: &ExportArgs) -> CliResult {
     let root = session::sessions_root()?;
     let s = Session::open(&root, &args.session).map_err(CliError::NamedSession)?;
-    let results: StudyResults = s.read_result(names::RESULTS).map_err(|_| {
-        CliError::BadInput(format!(
-            "session {} has no results yet (status: see `wingbeat show {}`)",
-            s.id(),
-            s.id()
-        ))
-    })?;
+    let results: StudyResults = s
+        .read_result_opt(names::RESULTS)
+        .map_err(|e| CliError::Failure(e.to_string()))?
+        .ok_or_else(|| {
+            CliError::BadInput(format!(
+                "session {} has no results yet (status: see `wingbeat show {}`)",
+                s.id(),
+                s.id()
+            ))
+        })?;
+    let single_file = !(args.what == What::Tables && args.format == Format::Csv);
+    if let (Some(out), true) = (&args.out, single_file) {
+        check_user_output(out, args.force)?;
+    }
     if args.what == What::Tables {
         return export_tables(&s, &results, args);
     }
@@ -123,17 +182,14 @@ pub fn run(args: &ExportArgs) -> CliResult {
             },
         },
     )?;
-    let path = match &args.out {
-        Some(p) => p.clone(),
-        None => {
-            let dir = s.path().join(names::EXPORTS_DIR);
-            create_dir(&dir)?;
-            dir.join(format!("{}.{}", rendered.name, args.format.extension()))
-        }
+    let to = match &args.out {
+        Some(p) => Destination::Given(p.clone()),
+        None => Destination::Default(s.path().join(names::EXPORTS_DIR).join(format!(
+            "{}.{}",
+            rendered.name,
+            args.format.extension()
+        ))),
     };
-    for (file, bytes) in rendered.files(&path)? {
-        write_file_atomic(&file, &bytes)?;
-    }
-    println!("{}", path.display());
-    Ok(())
+    let sidecar = rendered.sidecar.then_some(&rendered.info);
+    to.write(&rendered.bytes, sidecar, args.force)
 }

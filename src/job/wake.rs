@@ -3,18 +3,22 @@
 //! like any study, or given directly), the free wake and field planes of
 //! every case (`wake-N`, `field-N`), then the tables and results document.
 
-use super::control::{install_cancel_handlers, thread_pool, Observer};
+use std::sync::Arc;
+
+use super::control::{install_cancel_handlers, thread_pool, Observer, CANCEL, HEARTBEAT};
 use super::error::{JobError, Result};
 use super::finish::{finished, placeholder_settings, stopped};
+use super::histories;
 use super::optimise::optimise;
 use super::record;
-use crate::model::Bird;
+use crate::model::{Bird, FlightCondition, Kinematics};
 use crate::preset::provenance::Inputs;
 use crate::session::{self, names, Session};
 use crate::study::replay;
 use crate::study::results::{StudyResults, RESULTS_SCHEMA_VERSION};
 use crate::study::run::StudyError;
-use crate::study::wake_study::{wake_tables, WakeCase, WakeStudySpec};
+use crate::study::wake_study::{wake_tables, WakeCase, WakeControl, WakeStudySpec};
+use crate::wake::WakeError;
 
 /// Runs the wake study `spec` of `inputs` in `session` to its end, on
 /// `threads` workers.
@@ -33,13 +37,16 @@ pub fn execute(
     let record = record::started(session, inputs, threads)?;
     let run = || -> Result<StudyResults> {
         let source = source_results(session, spec, inputs, threads, observer)?;
-        let cases = pool.install(|| simulate_cases(spec, &bird, source.as_ref(), observer))?;
+        let wingbeats = wingbeats(spec, source.as_ref())?;
+        let cases = wake_stage(session, spec, &pool, observer, |control| {
+            simulate_cases(spec, &bird, wingbeats.as_deref(), control)
+        })?;
         store_cases(session, &cases)?;
         assemble(session, spec, &bird, source, &cases)
     };
     match run() {
         Ok(mut results) => {
-            finished(session, &mut results, &record, None)?;
+            finished(session, &mut results, &record, None, None)?;
             Ok(results)
         }
         Err(e) => Err(stopped(session, e)),
@@ -68,8 +75,17 @@ fn source_results(
         return Ok(None);
     };
     match optimise(session, opt, inputs, threads, observer)? {
-        Ok(r) => Ok(Some(r)),
-        Err(StudyError::Cancelled) => Err(JobError::WakeSourceCancelled),
+        Ok(r) => {
+            // The wake's results come much later: the histories of the
+            // optimisation it flies are stored now.
+            let resolve = |bird: &str| inputs.bird(bird);
+            histories::write_all(session, &r, &resolve)?;
+            Ok(Some(r))
+        }
+        Err(StudyError::Cancelled) => Err(JobError::Cancelled {
+            study: spec.name.clone(),
+            session: session.path().to_path_buf(),
+        }),
         Err(e) => Err(JobError::Study(e)),
     }
 }
@@ -90,31 +106,81 @@ fn solution_ids(spec: &WakeStudySpec, results: &StudyResults) -> Vec<String> {
     }
 }
 
-/// The free wake and field planes of every case.
-fn simulate_cases(
+/// Runs the wake stage `work` in `pool` with its progress (the
+/// steps of the case being simulated, stage `wake`) going to the session
+/// and to `observer`, a heartbeat every [`HEARTBEAT`] meanwhile (so a long
+/// wake is not taken for an interrupted one), and the cancel flag raised
+/// by signals. A cancelled wake is [`JobError::Cancelled`].
+fn wake_stage<R: Send>(
+    session: &Session,
     spec: &WakeStudySpec,
-    bird: &Bird,
-    source: Option<&StudyResults>,
+    pool: &rayon::ThreadPool,
     observer: &dyn Observer,
-) -> Result<Vec<WakeCase>> {
-    let progress = |step: usize, total: usize| observer.wake_step(&spec.name, step, total);
+    work: impl FnOnce(WakeControl) -> std::result::Result<R, WakeError> + Send,
+) -> Result<R> {
+    let writer = Arc::new(session.progress_writer(0, "wake"));
+    let _ = writer.flush();
+    let heartbeat = writer.start_heartbeat(HEARTBEAT);
+    let progress = |step: usize, total: usize| {
+        let _ = writer.set_total(total as u64);
+        let _ = writer.set_done(step as u64);
+        observer.wake_step(&spec.name, step, total);
+    };
+    let control = WakeControl {
+        progress: &progress,
+        cancel: &CANCEL,
+    };
+    let outcome = pool.install(|| work(control));
+    heartbeat.stop();
+    let _ = writer.flush();
+    outcome.map_err(|e| match e {
+        WakeError::Cancelled => JobError::Cancelled {
+            study: spec.name.clone(),
+            session: session.path().to_path_buf(),
+        },
+        e => JobError::Wake(e),
+    })
+}
+
+/// The wingbeats of the solutions to simulate (`None`: the study's own
+/// glide or kinematics), checked before the wake stage starts.
+fn wingbeats(
+    spec: &WakeStudySpec,
+    source: Option<&StudyResults>,
+) -> Result<Option<Vec<(String, Kinematics, FlightCondition)>>> {
     let Some(results) = source else {
-        return spec.direct_cases(bird, &progress).map_err(JobError::Wake);
+        return Ok(None);
     };
     let ids = solution_ids(spec, results);
     if ids.is_empty() {
         return Err(JobError::NoWakeSolution);
     }
-    let mut cases = Vec::new();
-    for id in ids {
-        let s = results
-            .solution(&id)
-            .ok_or_else(|| JobError::UnknownSolution { id: id.clone() })?;
-        let (k, c) = replay::kinematics_of(s, results);
-        let case = spec.case(id.clone(), bird, &k, &c, &spec.settings, &progress);
-        cases.push(case.map_err(JobError::Wake)?);
-    }
-    Ok(cases)
+    ids.into_iter()
+        .map(|id| {
+            let s = results
+                .solution(&id)
+                .ok_or_else(|| JobError::UnknownSolution { id: id.clone() })?;
+            let (k, c) = replay::kinematics_of(s, results);
+            Ok((id, k, c))
+        })
+        .collect::<Result<Vec<_>>>()
+        .map(Some)
+}
+
+/// The free wake and field planes of every case.
+fn simulate_cases(
+    spec: &WakeStudySpec,
+    bird: &Bird,
+    wingbeats: Option<&[(String, Kinematics, FlightCondition)]>,
+    control: WakeControl,
+) -> std::result::Result<Vec<WakeCase>, WakeError> {
+    let Some(wingbeats) = wingbeats else {
+        return spec.direct_cases(bird, control);
+    };
+    wingbeats
+        .iter()
+        .map(|(id, k, c)| spec.case(id.clone(), bird, k, c, &spec.settings, control))
+        .collect()
 }
 
 /// Stores every case's markers and field planes.

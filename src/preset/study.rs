@@ -38,6 +38,7 @@ use super::error::{BuildError, PresetError};
 use crate::model::Resolution;
 use crate::model::Variable;
 use crate::study::flight::VariableSet;
+use crate::study::method::SearchMethod;
 use crate::study::multistart::POINTS_PER_VARIABLE;
 use crate::study::parse::{closed_range, sweep};
 use crate::study::spec::{Speeds, StudySpec};
@@ -179,6 +180,11 @@ pub fn build(
     if let (true, Some(f)) = (reread, &files) {
         spec.set_validation(f.read()?);
     }
+    let sets: Vec<(&str, &str)> = overrides
+        .iter()
+        .map(|o| (o.key.as_str(), o.value.as_str()))
+        .collect();
+    spec.check_contradictions(&sets)?;
     spec.validate()?;
     Ok((spec, overrides))
 }
@@ -293,6 +299,7 @@ fn parse_with_files(
         bird_overrides: Vec::new(),
         axes: Vec::new(),
         summary: f.summary.unwrap_or_else(|| "default".into()),
+        search: SearchMethod::default(),
         parts: f.parts,
         validation: None,
     };

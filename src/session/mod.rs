@@ -74,6 +74,7 @@ mod list;
 mod liveness;
 mod manifest;
 pub mod names;
+pub mod output;
 mod progress;
 mod store;
 pub mod time;
@@ -83,11 +84,13 @@ pub use atomic::{
     write_json_atomic,
 };
 pub use error::{Result, SessionError};
-pub use home::{data_home, data_home_from, sessions_root, sessions_root_under, HOME_ENV};
+pub use home::{
+    data_home, data_home_from, sessions_root, sessions_root_to_read, sessions_root_under, HOME_ENV,
+};
 pub use list::{list_sessions, list_sessions_at, SessionListing, SessionSummary, SkippedSession};
 pub use liveness::{
-    effective_status, effective_status_with, hostname, job_process_alive, pid_alive,
-    process_start_time, DEFAULT_STALE_AFTER,
+    effective_status, effective_status_with, hostname, job_process_alive, on_another_host,
+    pid_alive, process_start_time, DEFAULT_STALE_AFTER,
 };
 pub use manifest::{
     Manifest, Override, ShardInfo, Status, MANIFEST_SCHEMA_VERSION, PROGRAM_VERSION,
@@ -98,5 +101,5 @@ pub use names::{
 pub use progress::{
     Heartbeat, Progress, ProgressWriter, DEFAULT_MIN_INTERVAL, PROGRESS_SCHEMA_VERSION,
 };
-pub use store::{fresh_session_id, NewSession, Session};
+pub use store::{fresh_session_id, NewSession, Session, WorkerLock};
 pub use time::{format_rfc3339, now_rfc3339, parse_rfc3339};

@@ -15,7 +15,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub use super::error::{BirdError, StudyError};
 use super::flight::FlightProblem;
 use super::multistart::{
-    distinct_candidates, max_distance, run_starts, start_mesh, Progress, RunOutcome, SearchSettings,
+    distinct_candidates, max_distance, run_starts, run_starts_joining, start_mesh, Progress,
+    RunOutcome, SearchSettings,
 };
 use super::results::{PointResult, StudyResults, RESULTS_SCHEMA_VERSION};
 use super::spec::{apply_bird_overrides, PointSpec, StudySpec};
@@ -99,6 +100,7 @@ impl PointPlan {
             spec.cost,
             spec.model,
         )
+        .with_derivatives(spec.search.derivatives)
     }
 }
 
@@ -133,12 +135,9 @@ fn plan_points(
 }
 
 /// The settings of `spec`'s multi-start search and refinement (its mesh,
-/// SQP tolerances and limits).
+/// SQP tolerances and limits, and its search methods).
 pub fn search_settings(spec: &StudySpec) -> SearchSettings {
-    SearchSettings {
-        points_per_variable: spec.points_per_variable,
-        ..SearchSettings::default()
-    }
+    SearchSettings::default().with_method(spec.points_per_variable, &spec.search)
 }
 
 /// Run `spec`; `resolve_bird` turns the study's bird names into parameters.
@@ -219,14 +218,26 @@ fn search(
             let range = c * CHUNK..((c + 1) * CHUNK).min(plan.mesh.len());
             let starts: Vec<(usize, Vec<f64>)> = range.map(|i| (i, plan.mesh[i].clone())).collect();
             let scale_back = move |objective: f64| objective * weight;
-            let outcomes = run_starts(
-                &problem,
-                &starts,
-                &settings.search_sqp,
-                control.cancel,
-                &progress,
-                &scale_back,
-            );
+            let outcomes = if plan.point.spec.search.early_stop {
+                run_starts_joining(
+                    &problem,
+                    &starts,
+                    &settings.search_sqp,
+                    control.cancel,
+                    &progress,
+                    &scale_back,
+                    settings.dedupe_tolerance,
+                )
+            } else {
+                run_starts(
+                    &problem,
+                    &starts,
+                    &settings.search_sqp,
+                    control.cancel,
+                    &progress,
+                    &scale_back,
+                )
+            };
             if cancelled() {
                 return Err(StudyError::Cancelled);
             }

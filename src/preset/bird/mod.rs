@@ -264,10 +264,5 @@ fn explicit_bird(f: ExplicitFile) -> Bird {
     .bird(&f.name)
 }
 
-/// Every built-in bird: name, description, form and derived values.
-pub fn list() -> Vec<BirdSummary> {
-    summaries()
-}
-
 #[cfg(test)]
 mod tests;

@@ -84,6 +84,13 @@ impl BirdSummary {
         s
     }
 
+    /// Span tip to tip (m): the measured span `b`, else 2 l* (a bird given
+    /// by its one-wing parameters: the model's wings meet at the shoulder,
+    /// no body width).
+    pub fn span_m(&self) -> f64 {
+        self.wingspan_m.unwrap_or(2.0 * self.wing_length_m.value)
+    }
+
     /// The derived values, each with its symbol, for listings:
     /// `(symbol, value, unit, rule)`.
     pub fn derived(&self) -> Vec<(&'static str, f64, &'static str, Rule)> {
@@ -112,7 +119,8 @@ pub fn summary(spec: &str) -> Result<BirdSummary, PresetError> {
     Ok(BirdSummary::of(spec, &load_described(spec)?))
 }
 
-/// The summary of every built-in bird, in [`BUILT_IN`] order.
+/// The summary of every built-in bird, in [`BUILT_IN`] order: the one list
+/// of bird rows (`wingbeat presets`, `presets --json`, the workbench).
 pub fn summaries() -> Vec<BirdSummary> {
     BUILT_IN
         .iter()

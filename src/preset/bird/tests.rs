@@ -7,7 +7,7 @@ fn built_in_birds_parse() {
         let bird = load(name).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(&bird.name, name);
     }
-    assert_eq!(list().len(), BUILT_IN.len());
+    assert_eq!(summaries().len(), BUILT_IN.len());
 }
 
 #[test]
@@ -29,7 +29,7 @@ fn every_file_of_the_library_is_built_in() {
 
 #[test]
 fn the_library_runs_lightest_to_heaviest() {
-    let masses: Vec<f64> = list().iter().skip(3).map(|b| b.mass_kg).collect();
+    let masses: Vec<f64> = summaries().iter().skip(3).map(|b| b.mass_kg).collect();
     assert!(masses.windows(2).all(|w| w[0] <= w[1]), "{masses:?}");
     assert!(
         masses[0] < 0.01 && *masses.last().unwrap() > 9.0,
@@ -163,4 +163,17 @@ fn a_measured_bird_is_recorded_with_its_measurements_and_rules() {
     let json = serde_json::to_string(&r).unwrap();
     let back: BirdRecord = serde_json::from_str(&json).unwrap();
     assert_eq!(back, r);
+}
+
+#[test]
+fn the_pigeon_summary_is_thesis_table_1() {
+    let all = summaries();
+    let pigeon = all.iter().find(|b| b.name == "pigeon").unwrap();
+    assert_eq!(pigeon.mass_kg, 0.40);
+    assert!((pigeon.span_m() - 0.64).abs() < 1e-12);
+    assert!(
+        pigeon.description.contains("Table 1"),
+        "{}",
+        pigeon.description
+    );
 }
