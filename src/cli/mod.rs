@@ -34,6 +34,7 @@ pub mod schema;
 pub mod show;
 pub mod slurm;
 pub mod tables;
+pub mod validation;
 
 use clap::{Parser, Subcommand};
 

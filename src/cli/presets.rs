@@ -1,13 +1,14 @@
 //! `wingbeat presets [--kind optimise|scan|wake|bird] [--json]`: every
 //! built-in study — optimisation studies, scans and wake studies, with
 //! their thesis section — and every built-in bird with its mass, span and
-//! source (docs/formats.md#presets-json). The studies come from
-//! [`preset::any::list`], the birds from [`preset::bird::summaries`].
+//! source and the one-wing values the model uses, each with the rule that
+//! gave it (docs/species.md §3; docs/formats.md#presets-json). The studies
+//! come from [`preset::any::list`], the birds from [`preset::bird::summaries`].
 
 use clap::ValueEnum;
 
 use super::error::CliResult;
-use super::output::print_document;
+use super::output::{fixed, print_document};
 use crate::preset;
 use crate::preset::bird::BirdSummary;
 use crate::study::StudyKind;
@@ -79,6 +80,8 @@ pub struct BirdFacts {
     pub span_m: f64,
     /// Where its numbers come from.
     pub source: String,
+    /// Its measurements and derived one-wing values, each with its rule.
+    pub bird: BirdSummary,
 }
 
 fn study_row(kind: StudyKind, name: String, description: String, thesis: String) -> PresetRow {
@@ -94,16 +97,17 @@ fn study_row(kind: StudyKind, name: String, description: String, thesis: String)
 
 fn bird_row(b: BirdSummary) -> PresetRow {
     PresetRow {
-        name: b.name,
+        name: b.name.clone(),
         kind: "bird".into(),
         study_kind: None,
         thesis: None,
-        description: b.source.clone(),
+        description: b.description.clone(),
         bird: Some(BirdFacts {
-            bird_kind: b.kind,
+            bird_kind: b.form.name().into(),
             mass_kg: b.mass_kg,
-            span_m: b.span_m,
-            source: b.source,
+            span_m: b.span_m(),
+            source: b.description.clone(),
+            bird: b,
         }),
     }
 }
@@ -151,34 +155,120 @@ pub fn run(kind: Option<PresetKind>, json_output: bool) -> CliResult {
             continue;
         }
         outln!("{heading}")?;
-        for r in members {
-            match &r.bird {
-                Some(b) => outln!(
-                    "  {:<width$}  {:<10}  {:>8.4} kg  {:>6.3} m  {}",
-                    r.name,
-                    b.bird_kind,
-                    b.mass_kg,
-                    b.span_m,
-                    b.source
-                )?,
-                None => outln!(
-                    "  {:<width$}  {:<thesis$}  {}",
-                    r.name,
-                    r.thesis.as_deref().unwrap_or(""),
-                    r.description
-                        .rsplit_once(" [")
-                        .map_or(r.description.as_str(), |(d, _)| d)
-                )?,
+        if section == "bird" {
+            let birds: Vec<&BirdSummary> = members
+                .iter()
+                .filter_map(|r| r.bird.as_ref().map(|b| &b.bird))
+                .collect();
+            for line in bird_table(&birds).lines() {
+                outln!("{line}")?;
             }
+            continue;
+        }
+        for r in members {
+            outln!(
+                "  {:<width$}  {:<thesis$}  {}",
+                r.name,
+                r.thesis.as_deref().unwrap_or(""),
+                r.description
+                    .rsplit_once(" [")
+                    .map_or(r.description.as_str(), |(d, _)| d)
+            )?;
         }
         outln!()?;
-    }
-    if wanted_birds(kind) {
-        outln!("Birds also: --bird mass:KG (allometric, van den Berg & Rayner 1995) or --bird FILE.toml.")?;
     }
     Ok(())
 }
 
 fn wanted_birds(kind: Option<PresetKind>) -> bool {
     kind.is_none_or(|k| k == PresetKind::Bird)
+}
+
+/// A value with its rule's letter (`0.335 r`).
+fn ruled(d: &crate::model::species::Derived, scale: f64, decimals: usize) -> String {
+    format!("{} {}", fixed(d.value * scale, decimals), d.rule.letter())
+}
+
+fn optional(x: Option<f64>, decimals: usize) -> String {
+    x.map_or_else(|| "—".to_string(), |v| fixed(v, decimals))
+}
+
+/// The birds as a table: measurements, the derived one-wing values with
+/// the letter of the rule that gave each, the legend and any warnings.
+pub fn bird_table(birds: &[&BirdSummary]) -> String {
+    let width = birds.iter().map(|b| b.name.len()).max().unwrap_or(4).max(4);
+    let mut out = format!(
+        "{:<width$}  {:<10} {:>8} {:>6} {:>8} {:>5}  {:>8} {:>10} {:>9} {:>9} {:>9}  description\n",
+        "bird",
+        "form",
+        "m (kg)",
+        "b (m)",
+        "S (m²)",
+        "AR",
+        "l* (m)",
+        "S* (m²)",
+        "m_w (g)",
+        "R_g* (mm)",
+        "S_b (cm²)"
+    );
+    for b in birds {
+        out.push_str(&format!(
+            "{:<width$}  {:<10} {:>8} {:>6} {:>8} {:>5}  {:>8} {:>10} {:>9} {:>9} {:>9}  {}{}\n",
+            b.name,
+            b.form.name(),
+            fixed(b.mass_kg, 4),
+            optional(b.wingspan_m, 3),
+            optional(b.total_area_m2.map(|s| s.value), 4),
+            optional(b.aspect_ratio, 1),
+            ruled(&b.wing_length_m, 1.0, 3),
+            ruled(&b.wing_area_m2, 1.0, 5),
+            ruled(&b.wing_mass_kg, 1e3, 2),
+            ruled(&b.radius_of_gyration_m, 1e3, 1),
+            ruled(&b.body_frontal_area_m2, 1e4, 2),
+            if b.warnings.is_empty() { "" } else { "(!) " },
+            b.description
+        ));
+    }
+    out.push_str(
+        "\nrules: m measured · r from span and area: l* = (b − w_b)/2, S* = k c_r l* with c_r = S/(2 k l* + w_b), \
+         w_b = 2√(S_b/π) (docs/species.md §3.3–3.5) · a allometric: van den Berg & Rayner 1995 Table 3 \
+         (l*, S*, m_w, R_g*), Pennycuick et al. 1988 (S_b) · f given in the file\n",
+    );
+    for b in birds {
+        for w in &b.warnings {
+            out.push_str(&format!("(!) {}: {w}\n", b.name));
+        }
+    }
+    out.push_str(&format!(
+        "\nBirds also: --bird FILE.toml, or --bird {}.\n",
+        preset::bird::COMMAND_LINE_HELP
+    ));
+    out
+}
+
+/// What `wingbeat show` says of a bird: its measurements and every derived
+/// one-wing value with the rule that gave it.
+pub fn bird_lines(b: &BirdSummary) -> Vec<String> {
+    let mut head = format!(
+        "bird     {} ({}): m {} kg",
+        b.name,
+        b.form.name(),
+        b.mass_kg
+    );
+    if let Some(span) = b.wingspan_m {
+        head.push_str(&format!(", b {span} m"));
+    }
+    if let Some(ar) = b.aspect_ratio {
+        head.push_str(&format!(", AR {ar:.2}"));
+    }
+    let mut lines = vec![head];
+    for (symbol, value, unit, rule) in b.derived() {
+        lines.push(format!(
+            "         {symbol:<4} {:>10} {unit:<2}  {}",
+            format!("{value:.5}"),
+            rule.text()
+        ));
+    }
+    lines.extend(b.warnings.iter().map(|w| format!("         (!) {w}")));
+    lines
 }

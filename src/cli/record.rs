@@ -31,6 +31,7 @@ fn preset_source(source: &PresetSource) -> String {
 fn bird_line(bird: &BirdRecord) -> String {
     let source = match &bird.source {
         BirdSource::Allometric { mass_kg } => format!("allometric, mass:{mass_kg}"),
+        BirdSource::Measured { .. } => "from measurements, docs/species.md §3".to_string(),
         BirdSource::Preset(p) => preset_source(p),
     };
     let p = &bird.parameters;

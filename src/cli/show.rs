@@ -117,6 +117,13 @@ fn about(
         format!("path     {}", session.path().display()),
         format!("study    {}  bird {}", manifest.study, manifest.bird),
     ];
+    match crate::preset::bird::summary(&manifest.bird) {
+        Ok(bird) => lines.extend(super::presets::bird_lines(&bird)),
+        Err(e) => lines.push(format!(
+            "bird     {} (cannot be resolved now: {e})",
+            manifest.bird
+        )),
+    }
     if !manifest.overrides.is_empty() {
         lines.push(format!("set      {}", manifest.set_args().join(" ")));
     }
@@ -303,6 +310,9 @@ fn results_table(r: &StudyResults) -> String {
                 f("v_mc_ms")
             ));
         }
+    }
+    if let Some(text) = r.summary.get("headline").and_then(super::validation::text) {
+        out.push_str(&text);
     }
     out
 }

@@ -8,12 +8,14 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use crate::model::species::{Derivation, Measurements};
 use crate::model::{Bird, Planform, SectionCoefficients};
 use crate::preset::source::PresetSource;
 use crate::study::spec::{apply_bird_overrides, bird_parameter};
 
 /// Where a bird's parameters came from: a built-in preset, a bird file
-/// (by absolute path, with the SHA-256 of its bytes), or `mass:KG`.
+/// (by absolute path, with the SHA-256 of its bytes), `mass:KG`, or
+/// measurements on the command line (`mass:KG,span:M,area:M2`, …).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum BirdSource {
@@ -21,6 +23,11 @@ pub enum BirdSource {
     Allometric {
         /// Body mass (kg).
         mass_kg: f64,
+    },
+    /// `mass:KG,span:M,…`: a bird from these measurements (docs/species.md §3).
+    Measured {
+        /// What was measured.
+        measured: Measurements,
     },
     /// A built-in preset or a bird file (`kind` `built-in` or `file`).
     #[serde(untagged)]
@@ -149,7 +156,7 @@ pub struct BirdRecord {
     pub spec: String,
     /// The bird's own name (a file's `name`, or `mass:KG`).
     pub name: String,
-    /// The kind of bird: `explicit` or `allometric` (a file's `kind`).
+    /// The kind of bird: `explicit`, `allometric` or `measured` (a file's `kind`).
     pub form: String,
     /// Where its parameters came from.
     pub source: BirdSource,
@@ -160,6 +167,11 @@ pub struct BirdRecord {
     /// The study's bird overrides, in order.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub overrides: Vec<BirdOverride>,
+    /// A bird from measurements (or mass alone): what was measured and the
+    /// rule that gave each derived one-wing value (docs/species.md §3),
+    /// before the overrides.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub derivation: Option<Derivation>,
 }
 
 impl BirdRecord {
@@ -188,7 +200,14 @@ impl BirdRecord {
                     source_value: bird_parameter(bird, key).unwrap_or(f64::NAN),
                 })
                 .collect(),
+            derivation: None,
         }
+    }
+
+    /// This record with the derivation of a bird from measurements.
+    pub fn with_derivation(mut self, derivation: Option<Derivation>) -> BirdRecord {
+        self.derivation = derivation;
+        self
     }
 
     /// The bird as flown.

@@ -64,6 +64,27 @@ pub fn bird_parameter(bird: &Bird, key: &str) -> Option<f64> {
     bird_field(&mut bird.clone(), key).map(|v| *v)
 }
 
+/// The keys only a validation study takes (its data files are read by the
+/// preset layer, `preset::study::build`).
+pub const VALIDATION_KEYS: &[(&str, &str)] = &[
+    (
+        "data",
+        "species-validation: the observations, a CSV file like presets/data/wingbeat-measurements.csv (built-in: the shipped copy)",
+    ),
+    (
+        "pigeon_data",
+        "species-validation: the pigeon over speed, a CSV file like presets/data/pigeon-speed-kinematics.csv",
+    ),
+    (
+        "reference_data",
+        "species-validation: characteristic speeds, a CSV file like presets/data/reference-speeds.csv",
+    ),
+    (
+        "minimum_power_birds",
+        "species-validation: B1,B2,…: birds whose minimum-power speed is found with speed free (none: empty)",
+    ),
+];
+
 /// One `--set` key: its name and what it takes.
 pub struct SetKey {
     /// The key, e.g. `bounds.elevation_deg`.
@@ -91,7 +112,7 @@ pub fn set_keys() -> Vec<SetKey> {
         POINTS_PER_VARIABLE,
     );
     let mut keys: Vec<(String, String)> = [
-        ("bird", "bird preset, TOML file or mass:KG".to_string()),
+        ("bird", "bird preset (←→ in the workbench), TOML file, mass:KG, or measurements mass:KG,span:M,area:M2 (docs/species.md)".to_string()),
         ("cost", names(&Cost::ALL.map(|c| c.name()))),
         ("model", names(&Variant::ALL.map(|v| v.name()))),
         ("speeds", "free | START:STOP:STEP | V1,V2,… (m/s)".into()),
@@ -117,6 +138,9 @@ pub fn set_keys() -> Vec<SetKey> {
     keys.extend(SearchMethod::keys().map(|(k, h)| (k.to_string(), h)));
     for (key, lo, hi) in BIRD_KEYS {
         keys.push((key.to_string(), format!("bird parameter, {lo}–{hi}")));
+    }
+    for (key, help) in VALIDATION_KEYS {
+        keys.push((key.to_string(), help.to_string()));
     }
     keys.push((
         "axes.KEY".into(),
@@ -176,6 +200,32 @@ fn unknown_key(key: &str) -> SetError {
 }
 
 impl StudySpec {
+    /// `--set` on a validation study: its birds and speeds come from its
+    /// data, its data files and minimum-power birds are the preset layer's
+    /// (`preset::study::build` reads them); every other key as for any study.
+    fn set_in_validation(&mut self, key: &str, value: &str) -> Result<(), SetError> {
+        match key {
+            "bird" | "speeds" => Err(SetError::NotHere {
+                key: key.into(),
+                reason: "a validation study takes every bird and speed from its data (--set data=FILE; docs/validation.md)".into(),
+            }),
+            k if k.starts_with("axes.") => Err(SetError::NotHere {
+                key: key.into(),
+                reason: "a validation study has one part per bird of its data and no sweep axes".into(),
+            }),
+            k if VALIDATION_KEYS.iter().any(|(v, _)| *v == k) => Err(SetError::NotHere {
+                key: key.into(),
+                reason: "a validation study's data files and minimum-power birds are read when the study is built (wingbeat run species-validation --set data=FILE)".into(),
+            }),
+            _ => {
+                let data = self.validation.take();
+                let applied = self.set(key, value);
+                self.validation = data;
+                applied
+            }
+        }
+    }
+
     /// Refuses `--set`s (`(key, value)` in order, already applied) that
     /// contradict each other or the study, where one would silently be
     /// ignored: a speed variable set (`fixed.speed_ms`, `bounds.speed_ms`)
@@ -218,6 +268,9 @@ impl StudySpec {
 
     /// Apply one `--set KEY=VALUE`.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), SetError> {
+        if self.validation.is_some() {
+            return self.set_in_validation(key, value);
+        }
         match key {
             "bird" => self.bird = value.to_string(),
             "cost" => self.cost = by_name(key, value)?,
@@ -247,6 +300,12 @@ impl StudySpec {
             "resolution.search_elements" => self.search_resolution.elements = elements(key, value)?,
             "resolution.search_timesteps" => {
                 self.search_resolution.timesteps = timesteps(key, value)?
+            }
+            k if VALIDATION_KEYS.iter().any(|(v, _)| *v == k) => {
+                return Err(SetError::NotHere {
+                    key: key.into(),
+                    reason: "only a validation study (species-validation) takes its data files and minimum-power birds".into(),
+                })
             }
             _ if self.search.set(key, value)? => {}
             _ => {
