@@ -2,6 +2,7 @@
 //! Run with `cargo test --release`; small settings except one default run.
 
 mod readers;
+mod wake_support;
 
 use wingbeat::cli::bench::table4_kinematics;
 use wingbeat::export::wake::{
@@ -16,21 +17,7 @@ fn pigeon() -> Bird {
     Bird::pigeon()
 }
 
-fn cruise() -> FlightCondition {
-    FlightCondition::level(12.1)
-}
-
-/// A small flapping wake: 4 control points, 10 releases per beat, 80 steps.
-fn small() -> WakeSettings {
-    WakeSettings {
-        control_points: 4,
-        releases_per_beat: 10,
-        steps_per_beat: 80,
-        beats: 3,
-        elements: 16,
-        ..WakeSettings::default()
-    }
-}
+use wake_support::{cruise, small};
 
 fn run(kin: &Kinematics, cond: &FlightCondition, s: &WakeSettings) -> Wake {
     simulate(&pigeon(), kin, cond, s, &|_, _| {}).expect("stable wake")

@@ -1,7 +1,8 @@
 //! A wake study into its session: the wingbeat to simulate (from another
 //! session's solution, from an optimisation run here first and checkpointed
 //! like any study, or given directly), the free wake and field planes of
-//! every case (`wake-N`, `field-N`), then the tables and results document.
+//! every case (`wake-N`, `field-N`, `wake-series-N`), then the tables and
+//! results document.
 
 use super::control::{install_cancel_handlers, Observer};
 use super::error::{JobError, Result};
@@ -114,11 +115,12 @@ fn simulate_cases(
     Ok(cases)
 }
 
-/// Stores every case's markers and field planes.
+/// Stores every case's markers, field planes and wake series.
 fn store_cases(session: &Session, cases: &[WakeCase]) -> Result<()> {
     for (i, c) in cases.iter().enumerate() {
         session.write_result(&names::wake_case(i), &c.wake)?;
         session.write_result(&names::field_case(i), &c.fields)?;
+        session.write_result_compact(&names::wake_series(i), &c.series)?;
     }
     Ok(())
 }

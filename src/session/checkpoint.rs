@@ -29,6 +29,19 @@ impl Session {
         write_json_atomic(&self.result_path(name)?, value)
     }
 
+    /// Atomically writes the result `name` as compact JSON (one line): for
+    /// long arrays of numbers, which pretty-printing nearly doubles (the
+    /// wake series).
+    pub fn write_result_compact<T: Serialize + ?Sized>(&self, name: &str, value: &T) -> Result<()> {
+        let path = self.result_path(name)?;
+        let mut bytes = serde_json::to_vec(value).map_err(|error| SessionError::Serialize {
+            path: path.clone(),
+            error,
+        })?;
+        bytes.push(b'\n');
+        write_atomic(&path, &bytes)
+    }
+
     /// Reads the result `name`.
     pub fn read_result<T: DeserializeOwned>(&self, name: &str) -> Result<T> {
         read_json(&self.result_path(name)?)

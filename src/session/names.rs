@@ -14,6 +14,7 @@
 //!      histories-<ID>.json     histories(ID): a solution's time histories
 //!      wake-<N>.json           wake_case(N): the markers of wake case N
 //!      field-<N>.json          field_case(N): its field planes
+//!      wake-series-<N>.json    wake_series(N): its wake at every stored step
 //!      study.json              STUDY: a shard's resolved study
 //!      exports/                EXPORTS_DIR: `wingbeat export`'s default place
 //! <base>-shard<I>of<N>/        shard_session(base, I, N)
@@ -56,6 +57,12 @@ pub fn histories(id: &str) -> String {
 /// Result name of the markers of wake case `index`.
 pub fn wake_case(index: usize) -> String {
     format!("wake-{index}")
+}
+
+/// Result name of the wake series (the wake at every stored step) of wake
+/// case `index`.
+pub fn wake_series(index: usize) -> String {
+    format!("wake-series-{index}")
 }
 
 /// Result name of the field planes of wake case `index`.

@@ -12,7 +12,7 @@ use super::results::{Solution, StudyResults, Table};
 use crate::model::named::UnknownName;
 use crate::model::{Bird, FlightCondition, Kinematics};
 use crate::wake::field::{FieldGrid, FieldPlane};
-use crate::wake::{glide_case, simulate, Wake, WakeError, WakeSettings};
+use crate::wake::{glide_case, simulate_series, Wake, WakeError, WakeSeries, WakeSettings};
 
 /// Where a wake study's wingbeats come from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -79,6 +79,8 @@ pub struct WakeCase {
     pub label: String,
     /// The simulated wake.
     pub wake: Wake,
+    /// The wake at every stored step of its march.
+    pub series: WakeSeries,
     /// Field planes at the snapshot phases.
     pub fields: Vec<FieldGrid>,
 }
@@ -205,12 +207,13 @@ impl WakeStudySpec {
         settings: &WakeSettings,
         progress: &dyn Fn(usize, usize),
     ) -> Result<WakeCase, WakeError> {
-        let wake = simulate(bird, kinematics, condition, settings, progress)?;
+        let (wake, series) = simulate_series(bird, kinematics, condition, settings, progress)?;
         let phases = settings.snapshot_phases.clone();
         let fields = wake.field_planes(&phases, &self.planes_x_m, &self.plane())?;
         Ok(WakeCase {
             label,
             wake,
+            series,
             fields,
         })
     }

@@ -83,6 +83,11 @@ impl WakeState {
         }
     }
 
+    /// Release rows so far (every filament has one point per row).
+    pub(crate) fn rows(&self) -> usize {
+        self.rows
+    }
+
     /// Number of left-wing vortex points.
     pub(crate) fn len(&self) -> usize {
         self.filaments.len() * self.rows

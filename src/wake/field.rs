@@ -208,24 +208,30 @@ impl super::Wake {
 
     /// Fields on planes at every `x_m` (body axes) with the window of
     /// `template` (its `x_m` is ignored), at every snapshot phase in `phases`
-    /// (nearest snapshot; the end state when there are none), phase-major.
+    /// (nearest snapshot), phase-major. A wake without snapshots (a glide:
+    /// steady, no phase) gives one grid per plane, of the end state.
     pub fn field_planes(
         &self,
         phases: &[f64],
         x_m: &[f64],
         template: &FieldPlane,
     ) -> Result<Vec<FieldGrid>, WakeError> {
+        let plane = |x: f64| FieldPlane {
+            x_m: x,
+            ..*template
+        };
+        if self.snapshots.is_empty() {
+            if phases.is_empty() {
+                return Ok(Vec::new());
+            }
+            return x_m.iter().map(|&x| self.field_at_end(&plane(x))).collect();
+        }
         let mut out = Vec::with_capacity(phases.len() * x_m.len());
         for &phase in phases {
             for &x in x_m {
-                let plane = FieldPlane {
-                    x_m: x,
-                    ..*template
-                };
-                out.push(match self.field_at_phase(phase, &plane) {
-                    Some(f) => f?,
-                    None => self.field_at_end(&plane)?,
-                });
+                if let Some(f) = self.field_at_phase(phase, &plane(x)) {
+                    out.push(f?);
+                }
             }
         }
         Ok(out)

@@ -16,8 +16,10 @@
 //! 3. **Advection** ([`advect`]): Euler step with the stream and the induced
 //!    velocity (eq 76).
 //!
-//! Afterwards: the RMS wake geometry per beat ([`diagnostics`], Fig 27), the
-//! wake at chosen phases of the last beat, and from those the induced
+//! Along the way: the wake at every release period ([`series`]), for a
+//! time series of its growth. Afterwards: the RMS wake geometry per beat
+//! ([`diagnostics`], Fig 27), the wake at chosen phases of the last beat,
+//! and from those the induced
 //! velocity and streamwise vorticity on planes parallel to `y0–z0`
 //! ([`field`], eq 77).
 //!
@@ -61,6 +63,7 @@ pub mod advect;
 pub mod biot_savart;
 pub mod diagnostics;
 pub mod field;
+pub mod series;
 pub mod shedding;
 
 mod elements;
@@ -76,9 +79,10 @@ pub use biot_savart::{CoreModel, VortexKernel};
 pub use diagnostics::RmsGeometry;
 pub use elements::{Marker, ShedElement, VortexView, WakeSnapshot, Wing};
 pub use field::{FieldGrid, FieldPlane};
+pub use series::{WakeFrame, WakeSeries};
 pub use settings::{GlideTiming, ReleaseLine, ResolvedSettings, ShedVorticity, WakeSettings};
 pub use shedding::CirculationSpeed;
-pub use simulate::simulate;
+pub use simulate::{simulate, simulate_series};
 
 use settings::setting;
 

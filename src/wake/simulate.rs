@@ -1,10 +1,12 @@
 //! The time march of [`simulate`] (module docs of [`crate::wake`], thesis
 //! §4.4): set up the wingbeat and the release points once ([`Setup`]), then
 //! per step release, induce and advect ([`March::step`]), then collect the
-//! wake ([`March::finish`]).
+//! wake ([`March::finish`]). The march also records the growing wake
+//! ([`super::series`]), which only copies its state.
 
 use super::advect::WakeState;
 use super::biot_savart::{self, CoreModel, Sources};
+use super::series::{self, SeriesRecorder, WakeSeries};
 use super::settings::{setting, ReleaseLine, ResolvedSettings, ShedVorticity, WakeSettings};
 use super::shedding::{
     default_span_fractions, trailing_circulation, CirculationTable, ReleaseLayout,
@@ -32,6 +34,20 @@ pub fn simulate(
     settings: &WakeSettings,
     progress: &dyn Fn(usize, usize),
 ) -> Result<Wake, WakeError> {
+    simulate_series(bird, kinematics, condition, settings, progress).map(|(wake, _)| wake)
+}
+
+/// [`simulate`], and the wake at every stored step of the march
+/// ([`WakeSeries`]: every release period, or fewer frames when that would
+/// exceed [`series::MAX_MARKER_STATES`]). The wake is the one [`simulate`]
+/// returns, bit for bit.
+pub fn simulate_series(
+    bird: &Bird,
+    kinematics: &Kinematics,
+    condition: &FlightCondition,
+    settings: &WakeSettings,
+    progress: &dyn Fn(usize, usize),
+) -> Result<(Wake, WakeSeries), WakeError> {
     let setup = Setup::new(bird, kinematics, condition, settings)?;
     let mut march = March::new(&setup);
     let steps = setup.clock.steps;
@@ -299,13 +315,21 @@ struct March {
     trailing: Vec<f64>,
     snapshots: Vec<WakeSnapshot>,
     rms: Vec<RmsGeometry>,
+    series: SeriesRecorder,
 }
 
 impl March {
     fn new(setup: &Setup) -> March {
         let k = setup.layout.len();
-        let releases = setup.clock.steps / setup.clock.release_every + 1;
+        let clock = &setup.clock;
+        let releases = clock.steps / clock.release_every + 1;
+        let opportunities = clock.steps.div_ceil(clock.release_every);
         March {
+            series: SeriesRecorder::new(
+                clock.release_every,
+                series::stride(k, opportunities),
+                clock.dt,
+            ),
             state: WakeState::new(k, setup.settings.shed_vorticity == ShedVorticity::Lattice),
             sources: Sources::with_capacity(setup.core, 4 * k * releases),
             points: Vec::new(),
@@ -349,6 +373,16 @@ impl March {
                     shed,
                 });
             }
+        }
+        if self.series.due(n) {
+            self.series.record(
+                n,
+                t,
+                clock.phase(n),
+                self.state.rows(),
+                &self.positions,
+                &self.alphas,
+            );
         }
         self.induce();
         if let Some(r) = self.state.runaway(&self.velocities, setup.speed_limit) {
@@ -401,7 +435,7 @@ impl March {
 
     /// After the last step: a last finiteness check, the last beat's RMS
     /// geometry, the final markers and any snapshot due at the end.
-    fn finish(mut self, setup: &Setup) -> Result<Wake, WakeError> {
+    fn finish(mut self, setup: &Setup) -> Result<(Wake, WakeSeries), WakeError> {
         let clock = &setup.clock;
         let steps = clock.steps;
         let t_end = steps as f64 * clock.dt;
@@ -421,6 +455,15 @@ impl March {
         }
         setup.wing_points(steps, &mut self.points);
         self.state.strengths(&self.points, &mut self.alphas);
+        self.state.positions(&mut self.positions);
+        self.series.record(
+            steps,
+            t_end,
+            clock.phase(steps),
+            self.state.rows(),
+            &self.positions,
+            &self.alphas,
+        );
         let (markers, shed) = self.state.export(&self.alphas);
         for &(s, p) in &setup.snapshot_steps {
             if s == steps {
@@ -432,7 +475,8 @@ impl March {
                 });
             }
         }
-        Ok(Wake {
+        let series = self.series.finish(setup.layout.len(), &markers);
+        let wake = Wake {
             markers,
             shed,
             time_s: t_end,
@@ -440,7 +484,8 @@ impl March {
             rms: self.rms,
             settings: resolved_settings(setup),
             model: model_summary(setup),
-        })
+        };
+        Ok((wake, series))
     }
 }
 
