@@ -1,6 +1,7 @@
 //! `wingbeat export --what postures|paths` and `wingbeat eval --paths` as a
-//! script uses them: CSV columns, JSON, legacy VTK read back by VTK's own
-//! reader (ParaView's) and meshio when python3 has them, and bad input.
+//! script uses them: CSV columns, JSON, legacy VTK and VTK XML read back by
+//! VTK's own readers (ParaView's), PyVista and meshio (required under
+//! `.ci/run`), and bad input.
 
 mod tui_support;
 
@@ -10,9 +11,6 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 use tui_support::{Home, WINGBEATS};
-use wingbeat::export::wingbeat::{paths_polylines, postures_polylines};
-use wingbeat::model::geometry::{PathFrame, WingGeometry};
-use wingbeat::model::{Bird, Kinematics, Resolution};
 
 fn wingbeat(home: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_wingbeat"))
@@ -249,47 +247,99 @@ for f in sys.argv[1:]:
     assert_eq!(lines[1], "202 2 downstroke,phase point 0.0 0.99");
 }
 
-/// The same polylines as an UNSTRUCTURED_GRID through meshio (which reads
-/// legacy VTK only in that form), when python3 has it.
+/// The same postures and paths as VTK XML: `.vtp` through VTK's XML reader
+/// and PyVista, `.vtu` through meshio, as `wingbeat export` writes them.
 #[test]
-fn polylines_read_back_with_meshio() {
-    if !readers::python_reader("meshio") {
-        return;
+fn vtk_xml_exports_read_back_with_vtk_pyvista_and_meshio() {
+    let h = home();
+    let dir = h.dir.path();
+    let mut files = Vec::new();
+    for what in ["postures", "paths"] {
+        for format in ["vtp", "vtu"] {
+            let file = dir.join(format!("{what}.{format}"));
+            let out = wingbeat(
+                dir,
+                &[
+                    "export",
+                    WINGBEATS,
+                    "--what",
+                    what,
+                    "--solution",
+                    "1.1",
+                    "--format",
+                    format,
+                    "--out",
+                    file.to_str().unwrap(),
+                ],
+            );
+            assert!(out.status.success(), "{}", stderr(&out));
+            files.push(file);
+        }
     }
-    let bird = Bird::pigeon();
-    let g = WingGeometry::new(&bird, Resolution::default()).unwrap();
-    let k = Kinematics {
-        frequency_hz: 9.15,
-        elevation_deg: 55.0,
-        pronation_deg: 17.2,
-        stroke_plane_deg: -15.5,
-        extension: 0.37,
-        downstroke_ratio: 0.5,
-    };
-    let dir = tempfile::tempdir().unwrap();
-    let postures = dir.path().join("postures.vtk");
-    let paths = dir.path().join("paths.vtk");
-    std::fs::write(
-        &postures,
-        postures_polylines(&g.postures(&k, 8, PathFrame::Body)).unstructured("postures"),
-    )
-    .unwrap();
-    std::fs::write(
-        &paths,
-        paths_polylines(&g.paths(&k, 100, PathFrame::still_air(12.1)), false).unstructured("p"),
-    )
-    .unwrap();
-    let script = r#"
+    let [postures_vtp, postures_vtu, paths_vtp, paths_vtu] = [0, 1, 2, 3].map(|i| &files[i]);
+    if readers::python_reader("vtk") {
+        let script = r#"
+import sys, vtk
+for f in sys.argv[1:]:
+    r = vtk.vtkXMLPolyDataReader() if f.endswith(".vtp") else vtk.vtkXMLUnstructuredGridReader()
+    r.SetFileName(f)
+    r.Update()
+    d = r.GetOutput()
+    pd, cd = d.GetPointData(), d.GetCellData()
+    names = sorted(pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays()))
+    cnames = sorted(cd.GetArrayName(i) for i in range(cd.GetNumberOfArrays()))
+    print(d.GetNumberOfPoints(), d.GetNumberOfCells(), ",".join(names), ",".join(cnames))
+"#;
+        let lines = readers::run_python(
+            "vtk",
+            script,
+            &[postures_vtp, postures_vtu, paths_vtp, paths_vtu],
+        );
+        let outline = 2 * STATIONS + 1;
+        assert_eq!(
+            lines[0],
+            format!("{} 8 phase downstroke,phase,posture", 8 * outline)
+        );
+        assert_eq!(
+            lines[1],
+            format!(
+                "{} {} phase downstroke,phase,posture",
+                8 * outline,
+                8 * (outline - 1)
+            )
+        );
+        assert_eq!(lines[2], "202 2 downstroke,phase point");
+        assert_eq!(lines[3], "202 200 downstroke,phase point");
+    }
+    if readers::python_reader("pyvista") {
+        let script = r#"
+import sys, pyvista as pv
+for f in sys.argv[1:]:
+    m = pv.read(f)
+    print(m.n_points, round(float(m.point_data["phase"].max()), 6))
+"#;
+        let lines = readers::run_python("pyvista", script, &[postures_vtp, paths_vtp]);
+        assert_eq!(
+            lines,
+            [
+                format!("{} 0.875", 8 * (2 * STATIONS + 1)),
+                "202 0.99".into()
+            ]
+        );
+    }
+    if readers::python_reader("meshio") {
+        let script = r#"
 import sys, meshio
 for f in sys.argv[1:]:
     m = meshio.read(f)
     lines = sum(len(c.data) for c in m.cells if c.type == "line")
     print(len(m.points), lines, ",".join(sorted(m.point_data)), ",".join(sorted(m.cell_data)))
 "#;
-    let lines = readers::run_python("meshio", script, &[&postures, &paths]);
-    assert_eq!(
-        lines[0],
-        format!("{} {} phase downstroke,phase,posture", 8 * 69, 8 * 68)
-    );
-    assert_eq!(lines[1], "200 198 downstroke,phase point");
+        let lines = readers::run_python("meshio", script, &[postures_vtu, paths_vtu]);
+        assert_eq!(
+            lines[0],
+            format!("{} {} phase downstroke,phase,posture", 8 * 69, 8 * 68)
+        );
+        assert_eq!(lines[1], "202 200 downstroke,phase point");
+    }
 }

@@ -1,13 +1,10 @@
 //! Physics and contract tests of the free wake (thesis §4.4, §5.6; docs/model.md#wake).
 //! Run with `cargo test --release`; small settings except one default run.
 
-mod readers;
 mod wake_support;
 
 use wingbeat::cli::bench::table4_kinematics;
-use wingbeat::export::wake::{
-    field_csv, field_json, field_vtk, markers_csv, wake_json, wake_vtk, wake_vtk_unstructured,
-};
+use wingbeat::export::wake::{fields_csv, fields_vtk, markers_csv, wake_json, wake_vtk};
 use wingbeat::model::geometry::{PathFrame, WingGeometry};
 use wingbeat::model::*;
 use wingbeat::wake::diagnostics::{beat_budget, circulation_budget};
@@ -522,141 +519,9 @@ fn exports_are_consistent() {
         .field_at_phase(0.75, &FieldPlane::centred(-0.2, 0.4, 9))
         .unwrap()
         .unwrap();
-    assert_eq!(field_csv(&f).lines().count(), 82);
-    assert!(field_json(&f).unwrap().contains("vorticity_x_per_s"));
-    assert!(field_vtk(&f, "f").contains("DIMENSIONS 1 9 9"));
-}
-
-/// Reads the VTK files with meshio (an independent reader) when python3 has
-/// it (`pip install meshio`; required under `.ci/run`).
-#[test]
-fn vtk_files_parse_with_meshio() {
-    if !readers::python_reader("meshio") {
-        return;
-    }
-    let s = small();
-    let w = run(&table4_kinematics(), &cruise(), &s);
-    let dir = tempfile::tempdir().unwrap();
-    // meshio reads legacy VTK only as UNSTRUCTURED_GRID; the POLYDATA writer
-    // shares its points, cells and data (checked below against this file).
-    let wake_path = dir.path().join("wake.vtk");
-    std::fs::write(&wake_path, wake_vtk_unstructured(&w.markers, "pigeon wake")).unwrap();
-    let f = w
-        .field_at_phase(0.25, &FieldPlane::centred(-0.3, 0.4, 11))
-        .unwrap()
-        .unwrap();
-    let field_path = dir.path().join("field.vtk");
-    std::fs::write(&field_path, field_vtk(&f, "field")).unwrap();
-    let script = r#"
-import sys, meshio
-m = meshio.read(sys.argv[1])
-kinds = {}
-for c in m.cells:
-    kinds[c.type] = kinds.get(c.type, 0) + len(c.data)
-print(len(m.points))
-print(kinds.get("vertex", 0), sum(v for k, v in kinds.items() if "line" in k), kinds.get("quad", 0))
-print(sorted(m.point_data.keys()))
-import numpy as np
-print(float(np.max(np.abs(m.point_data["release_time_s"]))))
-f = meshio.read(sys.argv[2])
-print(len(f.points), sorted(f.point_data.keys()))
-"#;
-    let lines = readers::run_python("meshio", script, &[&wake_path, &field_path]);
-    let n = w.markers.len();
-    assert_eq!(lines[0], n.to_string());
-    let counts: Vec<usize> = lines[1]
-        .split_whitespace()
-        .map(|x| x.parse().unwrap())
-        .collect();
-    assert_eq!(counts[0], n, "one vertex per marker");
-    assert_eq!(counts[1], 2 * 4 * 29, "filament pieces: {}", lines[1]);
-    assert_eq!(counts[2], 2 * 3 * 29, "surface quads");
-    for key in [
-        "strength_magnitude_m3_s",
-        "release_time_s",
-        "circulation_m2_s",
-        "strength_m3_s",
-    ] {
-        assert!(lines[2].contains(key), "{}", lines[2]);
-    }
-    // The POLYDATA writer carries the same points and connectivity.
-    let poly = wake_vtk(&w.markers, "pigeon wake");
-    assert!(poly.contains(&format!("POINTS {n} double")));
-    assert!(poly.contains(&format!("VERTICES {n} {}", 2 * n)));
-    assert!(poly.contains(&format!("LINES 8 {}", 8 * 31)));
-    assert!(poly.contains(&format!("POLYGONS {} {}", counts[2], 5 * counts[2])));
-    let tmax: f64 = lines[3].parse().unwrap();
-    let want = w
-        .markers
-        .iter()
-        .map(|m| m.release_time_s)
-        .fold(0.0, f64::max);
-    assert!((tmax - want).abs() < 1e-12);
-    assert!(lines[4].starts_with("121 "), "{}", lines[4]);
-    assert!(lines[4].contains("induced_velocity_ms") && lines[4].contains("vorticity_x_per_s"));
-}
-
-/// Reads the POLYDATA wake and the STRUCTURED_POINTS field with VTK's own
-/// legacy readers when python3 has them (`pip install vtk`; required under
-/// `.ci/run`).
-#[test]
-fn vtk_files_parse_with_vtks_own_readers() {
-    if !readers::python_reader("vtk") {
-        return;
-    }
-    let w = run(&table4_kinematics(), &cruise(), &small());
-    let dir = tempfile::tempdir().unwrap();
-    let wake_path = dir.path().join("wake.vtk");
-    std::fs::write(&wake_path, wake_vtk(&w.markers, "pigeon wake")).unwrap();
-    let f = w
-        .field_at_phase(0.75, &FieldPlane::centred(-0.3, 0.4, 11))
-        .unwrap()
-        .unwrap();
-    let field_path = dir.path().join("field.vtk");
-    std::fs::write(&field_path, field_vtk(&f, "field")).unwrap();
-    let script = r#"
-import sys, vtk
-r = vtk.vtkPolyDataReader()
-r.SetFileName(sys.argv[1])
-r.ReadAllScalarsOn()
-r.ReadAllVectorsOn()
-r.Update()
-assert r.IsFilePolyData(), "not polydata"
-p = r.GetOutput()
-pd = p.GetPointData()
-names = sorted(pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays()))
-print(p.GetNumberOfPoints(), p.GetNumberOfVerts(), p.GetNumberOfLines(), p.GetNumberOfPolys())
-print(" ".join(names))
-print(repr(pd.GetArray("release_time_s").GetRange()[1]))
-s = vtk.vtkStructuredPointsReader()
-s.SetFileName(sys.argv[2])
-s.ReadAllScalarsOn()
-s.ReadAllVectorsOn()
-s.Update()
-g = s.GetOutput()
-print(g.GetNumberOfPoints(), " ".join(g.GetDimensions().__repr__().strip("()").split(", ")))
-print(repr(g.GetPointData().GetArray("vorticity_x_per_s").GetValue(60)))
-"#;
-    let lines = readers::run_python("vtk", script, &[&wake_path, &field_path]);
-    let n = w.markers.len();
-    assert_eq!(lines[0], format!("{n} {n} 8 {}", 2 * 3 * 29));
-    for key in [
-        "circulation_m2_s",
-        "filament",
-        "release_time_s",
-        "strength_m3_s",
-        "strength_magnitude_m3_s",
-    ] {
-        assert!(lines[1].split(' ').any(|k| k == key), "{}", lines[1]);
-    }
-    let tmax: f64 = lines[2].parse().unwrap();
-    let want = w
-        .markers
-        .iter()
-        .map(|m| m.release_time_s)
-        .fold(0.0, f64::max);
-    assert!((tmax - want).abs() < 1e-12);
-    assert_eq!(lines[3], "121 1 11 11");
-    let omega: f64 = lines[4].parse().unwrap();
-    assert!((omega - f.vorticity_x_per_s[60]).abs() <= 1e-12 * omega.abs().max(1.0));
+    let grids = [f.clone(), f];
+    assert_eq!(fields_csv(&grids).lines().count(), 1 + 2 * 81);
+    let legacy = fields_vtk(&grids, "f");
+    assert!(legacy.contains("POINTS 162 double"));
+    assert!(legacy.contains("CELLS 128 640"), "2 × 8 × 8 quads");
 }

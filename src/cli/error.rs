@@ -90,6 +90,9 @@ fn export_code(e: &ExportError) -> i32 {
         | ExportError::NoStoredHistories { .. }
         | ExportError::WakeCaseNumber(_)
         | ExportError::NoWakeCase { .. }
+        | ExportError::Format { .. }
+        | ExportError::NoWakeSeries { .. }
+        | ExportError::CollectionPath { .. }
         | ExportError::NoSuchTable { .. } => BAD_INPUT,
     }
 }

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use super::error::{CliError, CliResult};
 use super::output::{fixed, print_json, write_file_atomic};
+use crate::export::history::{self, Layout};
 use crate::model::geometry::{PathFrame, WingGeometry};
 use crate::model::named::UnknownName;
 use crate::model::{
@@ -66,6 +67,11 @@ pub struct EvalArgs {
     /// Write the time histories (per time point, and α, c_l per element) to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub history: Option<PathBuf>,
+    /// Layout of `--history`: `wide` (one row per time point, α and c_l of
+    /// element JJ at span R in columns `alpha_deg_eJJ_rR.RRRRm`) or `long`
+    /// (one row per time point and element: `element`, `span_m`, `alpha_deg`, `cl`).
+    #[arg(long, value_enum, default_value = "wide", requires = "history")]
+    pub layout: Layout,
     /// Write the wingtip and wrist paths over one beat (body axes, N_t instants) to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub paths: Option<PathBuf>,
@@ -140,9 +146,11 @@ pub fn run(args: &EvalArgs) -> CliResult {
             .histories
             .as_ref()
             .ok_or_else(|| CliError::Failure("the model returned no time histories".into()))?;
-        let csv =
-            crate::export::history::to_csv(histories, crate::export::history::HistoryColumns::All)
-                .map_err(|e| CliError::Failure(e.to_string()))?;
+        let csv = match args.layout {
+            Layout::Wide => history::to_csv(histories, history::HistoryColumns::All),
+            Layout::Long => history::to_csv_long(histories),
+        }
+        .map_err(|e| CliError::Failure(e.to_string()))?;
         write_file_atomic(path, &csv)?;
         eprintln!("wrote time histories to {}", path.display());
     }

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use super::error::{CliError, CliResult};
 use super::output::write_file_atomic;
-use crate::export::{self, tables, ExportError, Format, FrameChoice, PictureOptions, What};
+use crate::export::{self, tables, Format, FrameChoice, PictureOptions, What};
 use crate::job::histories::stored_or_replayed;
 use crate::session::{self, names, Session};
 use crate::study::results::StudyResults;
@@ -24,11 +24,14 @@ pub struct ExportArgs {
     /// Solution id (`POINT.RANK`, e.g. `0.1`); default: the best of the first point.
     #[arg(long)]
     pub solution: Option<String>,
-    /// File format.
+    /// File format: csv, json; for wakes, fields, postures and paths also
+    /// vtk (legacy), vtp, vtu, vts (VTK XML; see docs/formats.md#exports).
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
     /// Output file (default: `exports/WHAT[-ID].EXT` in the session directory;
-    /// for `--what tables --format csv`, a directory for one file per table).
+    /// for `--what tables --format csv`, a directory for one file per table;
+    /// a `.pvd` or `.vtm` collection puts its pieces in the directory of its
+    /// name beside it).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// With `--what tables`: only this table (see `wingbeat show SESSION --json`).
@@ -51,6 +54,7 @@ fn create_dir(dir: &Path) -> CliResult {
 
 /// Writes the study's tables: one CSV file each (into a directory), or one JSON file.
 fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliResult {
+    export::request::check_format(What::Tables, args.format)?;
     let tables = tables::select(results, args.table.as_deref())?;
     let default_dir = s.path().join(names::EXPORTS_DIR);
     match args.format {
@@ -65,7 +69,7 @@ fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliR
             write_file_atomic(&path, &tables::tables_json(&tables)?)?;
             println!("{}", path.display());
         }
-        Format::Csv => {
+        _ => {
             let dir = args.out.clone().unwrap_or(default_dir);
             create_dir(&dir)?;
             for t in tables {
@@ -73,11 +77,6 @@ fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliR
                 write_file_atomic(&path, &tables::table_csv(t)?)?;
                 println!("{}", path.display());
             }
-        }
-        Format::Vtk => {
-            return Err(
-                ExportError::Unsupported("--format vtk applies to --what wake and field").into(),
-            )
         }
     }
     Ok(())
@@ -117,13 +116,14 @@ pub fn run(args: &ExportArgs) -> CliResult {
     )?;
     let path = match &args.out {
         Some(p) => p.clone(),
-        None => {
-            let dir = s.path().join(names::EXPORTS_DIR);
-            create_dir(&dir)?;
-            dir.join(format!("{}.{}", rendered.name, args.format.extension()))
-        }
+        None => s.path().join(names::EXPORTS_DIR).join(rendered.file_name()),
     };
-    write_file_atomic(&path, &rendered.bytes)?;
+    for (file, bytes) in rendered.files(&path)? {
+        if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
+            create_dir(dir)?;
+        }
+        write_file_atomic(&file, &bytes)?;
+    }
     println!("{}", path.display());
     Ok(())
 }

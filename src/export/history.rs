@@ -12,9 +12,26 @@ use std::collections::BTreeMap;
 
 use serde_json::{json, Value};
 
+use super::number::{cell, Style};
 use super::ExportError;
 use crate::model::Histories;
 use crate::session::{names, Session};
+
+/// How histories with per-element quantities are laid out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum Layout {
+    /// One row per time point; α and c_l of element JJ at span R m in
+    /// columns `alpha_deg_eJJ_rR.RRRRm`, `cl_eJJ_rR.RRRRm`.
+    #[default]
+    Wide,
+    /// One row per time point and element (tidy): `element` and `span_m`
+    /// columns, one column per quantity (`alpha_deg`, `cl`, and the time
+    /// point's quantities, repeated on each of its elements' rows).
+    Long,
+}
+
+/// The element columns of [`Layout::Long`], after the per-time-point ones.
+pub const ELEMENT_COLUMNS: [&str; 4] = ["element", "span_m", "alpha_deg", "cl"];
 
 /// Which columns of the histories to export.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -112,7 +129,7 @@ fn csv_of(cols: &[(String, Vec<f64>)]) -> Result<Vec<u8>, ExportError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(cols.iter().map(|(name, _)| name.as_str()))?;
     for n in 0..rows {
-        w.write_record(cols.iter().map(|(_, v)| format!("{:.9e}", v[n])))?;
+        w.write_record(cols.iter().map(|(_, v)| cell(v[n], Style::Digits10)))?;
     }
     w.into_inner().map_err(|e| ExportError::Csv(e.to_string()))
 }
@@ -130,6 +147,33 @@ fn json_of(reference_speed_ms: Option<f64>, cols: Vec<(String, Vec<f64>)>) -> Va
 /// Render the histories as CSV bytes (header row, one row per time point).
 pub fn to_csv(h: &Histories, which: HistoryColumns) -> Result<Vec<u8>, ExportError> {
     csv_of(&columns(h, which))
+}
+
+/// Every quantity with one row per time point and blade element
+/// ([`Layout::Long`]): the [`HistoryColumns::Beat`] columns, then
+/// [`ELEMENT_COLUMNS`] (element numbered from 1, its span on the
+/// outstretched wing in m, α in degrees, c_l).
+pub fn to_csv_long(h: &Histories) -> Result<Vec<u8>, ExportError> {
+    let beat = columns(h, HistoryColumns::Beat);
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let header = beat.iter().map(|(name, _)| name.as_str());
+    w.write_record(header.chain(ELEMENT_COLUMNS))?;
+    for n in 0..h.len() {
+        let per_time: Vec<String> = beat
+            .iter()
+            .map(|(_, v)| cell(v[n], Style::Digits10))
+            .collect();
+        for (j, &r) in h.element_span_m.iter().enumerate() {
+            let mut row = per_time.clone();
+            row.push((j + 1).to_string());
+            row.extend(
+                [r, h.alpha_at(n, j), h.lift_coefficient_at(n, j)]
+                    .map(|x| cell(x, Style::Digits10)),
+            );
+            w.write_record(&row)?;
+        }
+    }
+    w.into_inner().map_err(|e| ExportError::Csv(e.to_string()))
 }
 
 /// Render the histories as a JSON object of named columns.

@@ -1,6 +1,7 @@
 //! Every renderer of wingbeat's results, in every format (floor 6 of
 //! `docs/architecture.md`): solutions, time histories, study tables, wakes,
-//! field planes, wingbeat postures and paths, as CSV, JSON and legacy VTK.
+//! field planes, wingbeat postures and paths, as CSV, JSON, legacy VTK and
+//! VTK XML.
 //!
 //! Renderers are functions from results to bytes; they write nothing. The
 //! one entry point both front ends use is [`render`]: `wingbeat export`
@@ -21,21 +22,29 @@
 //! | [`solutions`] | the solutions table (CSV) |
 //! | [`history`] | time histories: columns, stored tables, CSV and JSON |
 //! | [`tables`] | the study's tables (CSV, JSON) |
-//! | [`wake`] | wake markers and field planes (CSV, JSON, VTK) |
+//! | [`wake`] | wake markers, the wake series and field planes (CSV, JSON, legacy VTK) |
+//! | [`wake_vtk`] | the same as VTK XML (`.vtp`, `.vtu`, `.vts`; `.pvd`, `.vtm`) |
+//! | [`wake_render`] | reading a wake case from the session and rendering it |
 //! | [`wingbeat`] | postures and tip/wrist paths (CSV, JSON, VTK) |
 //! | [`vtk`] | legacy VTK building blocks |
+//! | [`vtk_xml`] | VTK XML files and collections |
+//! | [`number`] | numbers in CSV cells |
 
 pub mod history;
+pub mod number;
 pub mod request;
 pub mod solutions;
 pub mod tables;
 pub mod vtk;
+pub mod vtk_xml;
 pub mod wake;
+pub mod wake_render;
+pub mod wake_vtk;
 pub mod wingbeat;
 
 pub use request::{
-    render, Format, FrameChoice, PictureOptions, Rendered, Request, Source, What, PATH_INSTANTS,
-    POSTURE_INSTANTS,
+    render, Content, Format, FrameChoice, PictureOptions, Rendered, Request, Source, What,
+    PATH_INSTANTS, POSTURE_INSTANTS,
 };
 
 /// An export that could not be produced: the request does not fit the
@@ -52,6 +61,40 @@ pub enum ExportError {
     /// The format does not apply to what is exported.
     #[error("{0}")]
     Unsupported(&'static str),
+    /// `--format` is not one `--what` is written in.
+    #[error("--format {format} does not apply to --what {what} (allowed: {allowed})")]
+    Format {
+        /// The export.
+        what: &'static str,
+        /// The format asked for.
+        format: &'static str,
+        /// The formats it is written in.
+        allowed: String,
+    },
+    /// A collection's path without its extension.
+    #[error(
+        "{path}: this export is a .{extension} file and its pieces in the directory of its \
+         name beside it; give a path ending in .{extension}"
+    )]
+    CollectionPath {
+        /// The path given.
+        path: String,
+        /// The collection's extension.
+        extension: &'static str,
+    },
+    /// The session stores no wake series for this case (run before
+    /// wingbeat stored one).
+    #[error(
+        "session {session} stores no wake series for case {index} (it was run before wingbeat \
+         stored the wake at every release period; run the study again for a series, or export \
+         --what wake for the final wake)"
+    )]
+    NoWakeSeries {
+        /// Session id.
+        session: String,
+        /// The case asked for.
+        index: usize,
+    },
     /// `--instants` outside its range for postures or paths.
     #[error("--instants {value} is out of range for --what {what} (allowed: {lower}–{upper})")]
     Instants {

@@ -1,15 +1,14 @@
 //! What can be exported, in which format, and the one dispatch from a
 //! [`Request`] to the renderer that makes its bytes ([`render`]).
 
+use std::path::{Path, PathBuf};
+
 use super::history::{HistoryColumns, HistoryTable};
-use super::wingbeat::{self as wx, PictureInfo};
-use super::{pretty, solutions, wake as wk, ExportError};
-use crate::model::geometry::PathFrame;
-use crate::session::{names, Session};
-use crate::study::replay::{self, SolutionWing};
+use super::vtk_xml::Collection;
+use super::{pretty, solutions, wake_render, wingbeat as wx, ExportError};
+use crate::session::Session;
+use crate::study::replay;
 use crate::study::results::StudyResults;
-use crate::wake::field::FieldGrid;
-use crate::wake::Wake;
 
 /// What to export.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -22,8 +21,10 @@ pub enum What {
     Forces,
     /// The study's tables (one CSV file per table, or one JSON file).
     Tables,
-    /// Wake markers (needs a wake in the session).
+    /// Wake markers at the end of the run (needs a wake in the session).
     Wake,
+    /// The wake at every stored step: a time series (needs a wake).
+    WakeSeries,
     /// Velocity and vorticity field planes (needs a wake in the session).
     Field,
     /// The wing's outline at `--instants` instants of one solution's beat.
@@ -41,10 +42,28 @@ impl What {
             What::Forces => "forces",
             What::Tables => "tables",
             What::Wake => "wake",
+            What::WakeSeries => "wake-series",
             What::Field => "field",
             What::Postures => "postures",
             What::Paths => "paths",
         }
+    }
+
+    /// The formats this export is written in, the default first
+    /// (docs/formats.md#exports).
+    pub fn formats(self) -> &'static [Format] {
+        use Format::*;
+        match self {
+            What::Solutions | What::Kinematics | What::Forces | What::Tables => &[Csv, Json],
+            What::Wake | What::Postures | What::Paths => &[Csv, Json, Vtk, Vtp, Vtu],
+            What::WakeSeries => &[Csv, Json, Vtp, Vtu],
+            What::Field => &[Csv, Json, Vtk, Vtu, Vts],
+        }
+    }
+
+    /// Whether the export is of a wake case (`--solution` is a case number).
+    pub fn of_wake(self) -> bool {
+        matches!(self, What::Wake | What::WakeSeries | What::Field)
     }
 }
 
@@ -55,17 +74,42 @@ pub enum Format {
     Csv,
     /// JSON.
     Json,
-    /// Legacy VTK (ParaView), for wakes, fields, postures and paths.
+    /// Legacy VTK (ASCII), for wakes, fields, postures and paths.
     Vtk,
+    /// VTK XML PolyData, for wakes, wake series (`.pvd`), postures and paths.
+    Vtp,
+    /// VTK XML UnstructuredGrid (meshio reads it), for every VTK export.
+    Vtu,
+    /// VTK XML StructuredGrid, for field planes (a `.vtm` of one per plane).
+    Vts,
 }
 
 impl Format {
-    /// The file extension.
+    /// The file extension of one file in this format.
     pub fn extension(self) -> &'static str {
         match self {
             Format::Csv => "csv",
             Format::Json => "json",
             Format::Vtk => "vtk",
+            Format::Vtp => "vtp",
+            Format::Vtu => "vtu",
+            Format::Vts => "vts",
+        }
+    }
+
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        self.extension()
+    }
+
+    /// The extension of the file `what` is written to in this format: a
+    /// collection's index (`.pvd` for a wake series in VTK XML, `.vtm` for
+    /// field planes as StructuredGrids), else [`Format::extension`].
+    pub fn file_extension(self, what: What) -> &'static str {
+        match (what, self) {
+            (What::WakeSeries, Format::Vtp | Format::Vtu) => "pvd",
+            (What::Field, Format::Vts) => "vtm",
+            _ => self.extension(),
         }
     }
 }
@@ -124,13 +168,81 @@ pub struct Source<'a> {
     pub histories: HistorySource<'a>,
 }
 
-/// The bytes of an export and its default file stem (`kinematics-0.1`).
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// What an export is: one file, or pieces tied together by an index file.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Content {
+    /// One file's bytes.
+    File(Vec<u8>),
+    /// A `.pvd` or `.vtm` and its pieces.
+    Collection(Collection),
+}
+
+/// The content of an export, its default file stem (`kinematics-0.1`) and
+/// the extension of its file.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Rendered {
-    /// The file's contents.
-    pub bytes: Vec<u8>,
     /// Default file name without extension.
     pub name: String,
+    /// The file's extension (`pvd` and `vtm` for collections).
+    pub extension: &'static str,
+    /// The file, or the collection.
+    pub content: Content,
+}
+
+impl Rendered {
+    /// One file of `format`.
+    pub fn file(name: String, format: Format, bytes: Vec<u8>) -> Rendered {
+        Rendered {
+            name,
+            extension: format.extension(),
+            content: Content::File(bytes),
+        }
+    }
+
+    /// The default file name, `NAME.EXT`.
+    pub fn file_name(&self) -> String {
+        format!("{}.{}", self.name, self.extension)
+    }
+
+    /// The bytes of a one-file export (`None` for a collection).
+    pub fn bytes(&self) -> Option<&[u8]> {
+        match &self.content {
+            Content::File(b) => Some(b),
+            Content::Collection(_) => None,
+        }
+    }
+
+    /// Every file to write for an export to `path`, in writing order: a
+    /// collection's pieces go into the directory `path` without its
+    /// extension (`exports/wake-series-0/frame-0000.vtp` beside
+    /// `exports/wake-series-0.pvd`), then its index, which names them
+    /// relative to itself.
+    /// A collection's `path` must end in its extension (the pieces'
+    /// directory is the path without it).
+    pub fn files(&self, path: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>, ExportError> {
+        match &self.content {
+            Content::File(bytes) => Ok(vec![(path.to_path_buf(), bytes.clone())]),
+            Content::Collection(c) => {
+                if path.extension().and_then(|e| e.to_str()) != Some(self.extension) {
+                    return Err(ExportError::CollectionPath {
+                        path: path.display().to_string(),
+                        extension: self.extension,
+                    });
+                }
+                let dir = path.with_extension("");
+                let stem = dir
+                    .file_name()
+                    .map_or_else(|| "pieces".into(), |s| s.to_string_lossy().into_owned());
+                let mut files: Vec<(PathBuf, Vec<u8>)> = c
+                    .pieces
+                    .iter()
+                    .map(|p| (dir.join(&p.file), p.bytes.clone()))
+                    .collect();
+                files.push((path.to_path_buf(), c.index(&stem)));
+                Ok(files)
+            }
+        }
+    }
 }
 
 /// The default file stem of `what` of solution (or wake case) `id`:
@@ -142,22 +254,47 @@ pub fn default_name(what: What, id: &str) -> String {
     }
 }
 
+/// Refuses a format `what` is not written in, naming those it is.
+pub fn check_format(what: What, format: Format) -> Result<(), ExportError> {
+    let allowed = what.formats();
+    if allowed.contains(&format) {
+        return Ok(());
+    }
+    Err(ExportError::Format {
+        what: what.name(),
+        format: format.name(),
+        allowed: allowed
+            .iter()
+            .map(|f| f.name())
+            .collect::<Vec<_>>()
+            .join(", "),
+    })
+}
+
 /// Renders one export (every `what` but [`What::Tables`], which is one
 /// file per table: see [`super::tables`]).
 pub fn render(source: &Source, request: &Request) -> Result<Rendered, ExportError> {
+    check_format(request.what, request.format)?;
     match request.what {
         What::Tables => Err(ExportError::Unsupported(
             "--what tables writes one file per table; use `wingbeat export`",
         )),
-        What::Wake | What::Field => render_wake(source.session, request),
-        What::Postures | What::Paths => render_pictures(source.results, request),
-        _ if request.format == Format::Vtk => Err(ExportError::Unsupported(
-            "--format vtk applies to --what wake, field, postures and paths; use csv or json",
+        What::Wake | What::WakeSeries | What::Field => wake_render::render(source.session, request),
+        What::Postures | What::Paths => {
+            let id = solution_or_default(source.results, request.solution)?;
+            let wing = wx::solution_wing(source.results, &id)?;
+            let bytes = wx::picture_bytes(&wing, request.what, request.format, request.pictures)?;
+            Ok(Rendered::file(
+                default_name(request.what, &id),
+                request.format,
+                bytes,
+            ))
+        }
+        What::Solutions => Ok(Rendered::file(
+            default_name(What::Solutions, ""),
+            request.format,
+            solutions_bytes(source.results, request.format)?,
         )),
-        What::Solutions => Ok(Rendered {
-            bytes: solutions_bytes(source.results, request.format)?,
-            name: default_name(What::Solutions, ""),
-        }),
         What::Kinematics | What::Forces => render_histories(source, request),
     }
 }
@@ -179,7 +316,8 @@ fn solutions_bytes(results: &StudyResults, format: Format) -> Result<Vec<u8>, Ex
     pretty(&serde_json::json!({ "points": points }))
 }
 
-fn solution_or_default(
+/// `solution`, or the best solution of the first point.
+pub fn solution_or_default(
     results: &StudyResults,
     solution: Option<&str>,
 ) -> Result<String, ExportError> {
@@ -204,10 +342,11 @@ fn render_histories(source: &Source, request: &Request) -> Result<Rendered, Expo
             "histories": table.to_json(columns)?,
         }))?,
     };
-    Ok(Rendered {
+    Ok(Rendered::file(
+        default_name(request.what, &id),
+        request.format,
         bytes,
-        name: default_name(request.what, &id),
-    })
+    ))
 }
 
 /// Checks `--instants` for `what` (postures or paths) and returns it (or the default).
@@ -227,95 +366,4 @@ pub fn instants_for(what: What, instants: Option<usize>) -> Result<usize, Export
         });
     }
     Ok(value)
-}
-
-fn render_pictures(results: &StudyResults, request: &Request) -> Result<Rendered, ExportError> {
-    let id = solution_or_default(results, request.solution)?;
-    let wing = wx::solution_wing(results, &id)?;
-    Ok(Rendered {
-        bytes: picture_bytes(&wing, request.what, request.format, request.pictures)?,
-        name: default_name(request.what, &id),
-    })
-}
-
-/// The bytes of a picture export (`What::Postures` or `What::Paths`) of one
-/// wing: geometry of its stored kinematics, no aerodynamics.
-pub fn picture_bytes(
-    wing: &SolutionWing,
-    what: What,
-    format: Format,
-    options: PictureOptions,
-) -> Result<Vec<u8>, ExportError> {
-    let n = instants_for(what, options.instants)?;
-    let frame = match options.frame {
-        FrameChoice::Body => PathFrame::Body,
-        FrameChoice::StillAir => PathFrame::still_air(wing.condition.speed_ms),
-    };
-    let g = &wing.geometry;
-    let info = PictureInfo {
-        source: wing.id.clone(),
-        frame,
-        wing_length_m: g.wing_length_m(),
-        wrist_m: g.wrist_m(),
-    };
-    let k = &wing.kinematics;
-    if what == What::Postures {
-        let postures = g.postures(k, n, frame);
-        return match format {
-            Format::Csv => wx::postures_csv(&postures),
-            Format::Json => pretty(&wx::postures_json(&info, &postures)),
-            Format::Vtk => Ok(wx::postures_polylines(&postures)
-                .polydata(&wx::vtk_title("postures", &info))
-                .into_bytes()),
-        };
-    }
-    let samples = g.paths(k, n, frame);
-    match format {
-        Format::Csv => wx::paths_csv(&samples),
-        Format::Json => pretty(&wx::paths_json(&info, &samples)),
-        Format::Vtk => {
-            let closed = frame == PathFrame::Body && k.frequency_hz > 0.0;
-            Ok(wx::paths_polylines(&samples, closed)
-                .polydata(&wx::vtk_title("paths", &info))
-                .into_bytes())
-        }
-    }
-}
-
-/// Wake markers or field planes of wake case `request.solution` (default `0`).
-fn render_wake(session: &Session, request: &Request) -> Result<Rendered, ExportError> {
-    let case = request.solution.unwrap_or("0");
-    let index: usize = case
-        .parse()
-        .map_err(|_| ExportError::WakeCaseNumber(request.solution.unwrap_or_default().into()))?;
-    let missing = || ExportError::NoWakeCase {
-        session: session.id().to_string(),
-        index,
-    };
-    let title = format!("wingbeat {} case {index}", session.id());
-    let bytes = if request.what == What::Wake {
-        let wake: Wake = session
-            .read_result(&names::wake_case(index))
-            .map_err(|_| missing())?;
-        match request.format {
-            Format::Csv => wk::markers_csv(&wake.markers).into_bytes(),
-            Format::Json => wk::wake_json(&wake)?.into_bytes(),
-            Format::Vtk => wk::wake_vtk(&wake.markers, &title).into_bytes(),
-        }
-    } else {
-        let fields: Vec<FieldGrid> = session
-            .read_result(&names::field_case(index))
-            .map_err(|_| missing())?;
-        let first = fields.first().ok_or_else(missing)?;
-        match request.format {
-            Format::Csv => wk::fields_csv(&fields).into_bytes(),
-            Format::Json => serde_json::to_vec_pretty(&fields)?,
-            // Legacy VTK holds one structured grid: the first plane.
-            Format::Vtk => wk::field_vtk(first, &title).into_bytes(),
-        }
-    };
-    Ok(Rendered {
-        bytes,
-        name: default_name(request.what, &index.to_string()),
-    })
 }

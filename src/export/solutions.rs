@@ -1,6 +1,7 @@
 //! The solutions of a study as a CSV table (one row per solution, rejected
 //! end points included and marked) or JSON.
 
+use super::number::{cell, Style};
 use super::ExportError;
 use crate::study::results::{Solution, StudyResults};
 
@@ -40,11 +41,7 @@ fn status(s: &Solution) -> &'static str {
 }
 
 fn number(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x}")
-    } else {
-        String::new()
-    }
+    cell(x, Style::Plain)
 }
 
 /// CSV of every solution and rejected end point of every point.

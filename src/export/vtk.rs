@@ -6,11 +6,12 @@
 //!
 //! [`Polylines::polydata`] writes `DATASET POLYDATA` with one `LINES` cell
 //! per polyline (what ParaView's legacy reader shows as lines);
-//! [`Polylines::unstructured`] writes the same points and data as an
-//! `UNSTRUCTURED_GRID` of two-point `VTK_LINE` (3) cells, for readers without
-//! POLYDATA or poly-line support (meshio).
+//! [`unstructured`] writes any [`Mesh`] as an `UNSTRUCTURED_GRID` (the
+//! legacy field planes, which meshio also reads).
 
 use std::fmt::Write;
+
+use super::vtk_xml::{repeat_tuples, unstructured_cells, Array, Mesh};
 
 /// The four header lines of a legacy VTK file: version, title, `ASCII`,
 /// `DATASET …`.
@@ -123,27 +124,77 @@ impl Polylines {
         s
     }
 
-    /// The same points and data as a legacy UNSTRUCTURED_GRID of two-point
-    /// `VTK_LINE` cells (each polyline's pieces; line scalars repeat on them).
-    pub fn unstructured(&self, title: &str) -> String {
-        let pieces = |l: &[usize]| l.len().saturating_sub(1);
-        let mut s = String::with_capacity(80 * (self.points.len() + 1));
-        header(&mut s, title, "UNSTRUCTURED_GRID");
-        points(&mut s, self.points.iter().copied());
-        let cells: usize = self.lines.iter().map(|l| pieces(l)).sum();
-        let _ = writeln!(s, "CELLS {cells} {}", 3 * cells);
-        for l in &self.lines {
-            for w in l.windows(2) {
-                let _ = writeln!(s, "2 {} {}", w[0], w[1]);
+    /// The polylines as a [`Mesh`] (for the VTK XML files): the lines,
+    /// the point scalars, the line scalars as cell data.
+    pub fn mesh(&self) -> Mesh {
+        Mesh {
+            points: self.points.clone(),
+            lines: self.lines.clone(),
+            point_data: self
+                .point_scalars
+                .iter()
+                .map(|(name, v)| Array::scalar(name, v.iter().copied()))
+                .collect(),
+            cell_data: self
+                .line_scalars
+                .iter()
+                .map(|(name, v)| Array::scalar(name, v.iter().copied()))
+                .collect(),
+            ..Mesh::default()
+        }
+    }
+}
+
+/// A [`Mesh`] as a legacy UNSTRUCTURED_GRID (the cells of
+/// [`super::vtk_xml`]'s `.vtu`): `POINTS`, `CELLS`, `CELL_TYPES`, then
+/// `POINT_DATA` and `CELL_DATA` (scalars as `SCALARS`, 3-vectors as `VECTORS`).
+pub fn unstructured(mesh: &Mesh, title: &str) -> String {
+    let (cells, repeats) = unstructured_cells(mesh);
+    let mut s = String::with_capacity(80 * (mesh.points.len() + cells.len() + 1));
+    header(&mut s, title, "UNSTRUCTURED_GRID");
+    points(&mut s, mesh.points.iter().copied());
+    let size: usize = cells.iter().map(|(_, c)| c.len() + 1).sum();
+    let _ = writeln!(s, "CELLS {} {size}", cells.len());
+    for (_, c) in &cells {
+        let _ = write!(s, "{}", c.len());
+        for i in c {
+            let _ = write!(s, " {i}");
+        }
+        s.push('\n');
+    }
+    let _ = writeln!(s, "CELL_TYPES {}", cells.len());
+    for (t, _) in &cells {
+        let _ = writeln!(s, "{t}");
+    }
+    let arrays = |s: &mut String, arrays: &[Array]| {
+        for a in arrays {
+            if a.components == 3 {
+                let _ = writeln!(s, "VECTORS {} double", a.name);
+                for v in a.values.chunks(3) {
+                    let _ = writeln!(s, "{:e} {:e} {:e}", v[0], v[1], v[2]);
+                }
+            } else {
+                scalars(s, &a.name, a.values.iter().copied());
             }
         }
-        let _ = writeln!(s, "CELL_TYPES {cells}");
-        for _ in 0..cells {
-            let _ = writeln!(s, "3");
-        }
-        self.data(&mut s, pieces);
-        s
+    };
+    if !mesh.point_data.is_empty() && !mesh.points.is_empty() {
+        let _ = writeln!(s, "POINT_DATA {}", mesh.points.len());
+        arrays(&mut s, &mesh.point_data);
     }
+    if !mesh.cell_data.is_empty() && !cells.is_empty() {
+        let _ = writeln!(s, "CELL_DATA {}", cells.len());
+        let repeated: Vec<Array> = mesh
+            .cell_data
+            .iter()
+            .map(|a| Array {
+                values: repeat_tuples(a, &repeats),
+                ..a.clone()
+            })
+            .collect();
+        arrays(&mut s, &repeated);
+    }
+    s
 }
 
 #[cfg(test)]
@@ -164,7 +215,7 @@ mod tests {
         assert!(poly.contains("LINES 2 7\n3 0 1 2\n2 3 4\n"));
         assert!(poly.contains("POINT_DATA 5\nSCALARS phase double 1\n"));
         assert!(poly.contains("CELL_DATA 2\n"));
-        let grid = p.unstructured("t");
+        let grid = unstructured(&p.mesh(), "t");
         assert!(grid.contains("CELLS 3 9\n2 0 1\n2 1 2\n2 3 4\nCELL_TYPES 3\n3\n3\n3\n"));
         assert!(grid.contains(
             "CELL_DATA 3\nSCALARS posture double 1\nLOOKUP_TABLE default\n0e0\n0e0\n1e0\n"

@@ -1,10 +1,20 @@
 //! Text writers for wakes and fields ([`crate::wake`]): CSV, JSON and legacy
-//! VTK (ASCII). They return strings; writing them anywhere is the caller's business.
+//! VTK (ASCII); the VTK XML files are in [`super::wake_vtk`]. They return
+//! strings; writing them anywhere is the caller's business.
 //!
 //! Numbers are written with Rust's shortest round-trip formatting
-//! (scientific notation, `1.25e-3`), which C, Python and VTK readers parse.
+//! (scientific notation, `1.25e-3`), which C, Python, R, MATLAB and VTK
+//! readers parse.
 //!
-//! # VTK wake (`POLYDATA`)
+//! # CSV
+//!
+//! * Markers: one row per marker ([`MARKER_CSV_HEADER`]); the series adds
+//!   `frame`, `step`, `time_s` and `phase` in front ([`series_csv`]).
+//! * Field: one row per node of every grid ([`FIELD_CSV_HEADER`]), with the
+//!   grid's `plane` (its number among the field's streamwise positions),
+//!   `phase` and `time_s`, so planes and phases are told apart by column.
+//!
+//! # Legacy VTK wake (`POLYDATA`)
 //!
 //! * `POINTS`: every marker, in [`Wake::markers`] order;
 //! * `VERTICES`: one per marker (the Lagrangian markers, Fig 28a);
@@ -17,27 +27,52 @@
 //! * `POINT_DATA`: `strength_magnitude_m3_s`, `release_time_s`,
 //!   `circulation_m2_s`, `filament`, and the vector `strength_m3_s`.
 //!
-//! [`wake_vtk_unstructured`] writes the same points, cells and data as an
-//! `UNSTRUCTURED_GRID` (meshio, for one, reads legacy VTK only in that form).
+//! # Legacy VTK field (`UNSTRUCTURED_GRID`)
 //!
-//! # VTK field (`STRUCTURED_POINTS`)
-//!
-//! `DIMENSIONS 1 ny nz` at `ORIGIN x y_min z_min`, `SPACING 1 Δy Δz`, with
-//! `VECTORS induced_velocity_ms` and `SCALARS vorticity_x_per_s`.
+//! Every grid's nodes and quads ([`super::wake_vtk::fields_mesh`]), with
+//! `VECTORS induced_velocity_ms` and `SCALARS vorticity_x_per_s`, `grid`,
+//! `plane`, `phase`, `time_s`.
 
 use std::collections::HashMap;
 use std::fmt::Write;
 
+use super::number::{cell, Style};
 use super::vtk;
 use crate::wake::field::FieldGrid;
-use crate::wake::{Marker, ShedElement, Wake, Wing};
+use crate::wake::{Marker, Wake, WakeSeries, Wing};
 
 /// Header of [`markers_csv`].
 pub const MARKER_CSV_HEADER: &str = "wing,filament,release_index,segment,release_time_s,x_m,y_m,z_m,strength_x_m3_s,strength_y_m3_s,strength_z_m3_s,circulation_m2_s";
 
-/// Header of [`field_csv`].
+/// Header of [`fields_csv`].
 pub const FIELD_CSV_HEADER: &str =
-    "x_m,y_m,z_m,velocity_x_ms,velocity_y_ms,velocity_z_ms,vorticity_x_per_s";
+    "plane,phase,time_s,x_m,y_m,z_m,velocity_x_ms,velocity_y_ms,velocity_z_ms,vorticity_x_per_s";
+
+/// The columns of [`MARKER_CSV_HEADER`] of one marker.
+fn marker_cells(m: &Marker) -> String {
+    let numbers = [
+        m.release_time_s,
+        m.position[0],
+        m.position[1],
+        m.position[2],
+        m.strength[0],
+        m.strength[1],
+        m.strength[2],
+        m.circulation_m2_s,
+    ];
+    let mut row = format!(
+        "{},{},{},{}",
+        m.wing.name(),
+        m.filament,
+        m.release_index,
+        m.segment
+    );
+    for x in numbers {
+        row.push(',');
+        row.push_str(&cell(x, Style::Exponent));
+    }
+    row
+}
 
 /// One row per marker: wing, filament, release, position (m), vector
 /// strength `Γ dl` (m³/s) and circulation (m²/s).
@@ -46,46 +81,28 @@ pub fn markers_csv(markers: &[Marker]) -> String {
     s.push_str(MARKER_CSV_HEADER);
     s.push('\n');
     for m in markers {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
-            m.wing.name(),
-            m.filament,
-            m.release_index,
-            m.segment,
-            m.release_time_s,
-            m.position[0],
-            m.position[1],
-            m.position[2],
-            m.strength[0],
-            m.strength[1],
-            m.strength[2],
-            m.circulation_m2_s
-        );
+        s.push_str(&marker_cells(m));
+        s.push('\n');
     }
     s
 }
 
-/// One row per shed element (lattice wakes).
-pub fn shed_csv(shed: &[ShedElement]) -> String {
-    let mut s = String::from("wing,strip,row_from,row_to,release_time_s,x_m,y_m,z_m,strength_x_m3_s,strength_y_m3_s,strength_z_m3_s,circulation_m2_s\n");
-    for e in shed {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
-            e.wing.name(),
-            e.strip,
-            e.rows[0],
-            e.rows[1],
-            e.release_time_s,
-            e.position[0],
-            e.position[1],
-            e.position[2],
-            e.strength[0],
-            e.strength[1],
-            e.strength[2],
-            e.circulation_m2_s
+/// The wake series as one long table: `frame`, `step`, `time_s`, `phase`,
+/// then the marker columns, one row per marker of every frame.
+pub fn series_csv(series: &WakeSeries) -> String {
+    let mut s = format!("frame,step,time_s,phase,{MARKER_CSV_HEADER}\n");
+    for (i, f) in series.frames.iter().enumerate() {
+        let front = format!(
+            "{i},{},{},{},",
+            f.step,
+            cell(f.time_s, Style::Exponent),
+            cell(f.phase, Style::Exponent)
         );
+        for m in series.markers(f) {
+            s.push_str(&front);
+            s.push_str(&marker_cells(&m));
+            s.push('\n');
+        }
     }
     s
 }
@@ -95,50 +112,62 @@ pub fn wake_json(wake: &Wake) -> Result<String, serde_json::Error> {
     serde_json::to_string(wake)
 }
 
-/// A field grid as JSON.
-pub fn field_json(field: &FieldGrid) -> Result<String, serde_json::Error> {
-    serde_json::to_string(field)
+/// The plane number of every grid: the index of its streamwise position
+/// among the grids' positions, in the order they first appear (the field's
+/// `planes_x_m`; the grids are phase-major).
+pub fn plane_numbers(fields: &[FieldGrid]) -> Vec<usize> {
+    let mut seen: Vec<f64> = Vec::new();
+    fields
+        .iter()
+        .map(|g| match seen.iter().position(|&x| x == g.plane.x_m) {
+            Some(p) => p,
+            None => {
+                seen.push(g.plane.x_m);
+                seen.len() - 1
+            }
+        })
+        .collect()
 }
 
-/// One row per grid node (y fastest): position (m), induced velocity (m/s),
-/// streamwise vorticity (1/s).
-pub fn field_csv(field: &FieldGrid) -> String {
-    let mut s = String::with_capacity(120 * (field.velocity_ms.len() + 1));
+/// Every grid of a wake case as one tidy table ([`FIELD_CSV_HEADER`]): one
+/// row per node (y fastest), its grid's plane number, phase and time first.
+pub fn fields_csv(fields: &[FieldGrid]) -> String {
+    let nodes: usize = fields.iter().map(|g| g.velocity_ms.len()).sum();
+    let mut s = String::with_capacity(150 * (nodes + 1));
     s.push_str(FIELD_CSV_HEADER);
     s.push('\n');
-    for (iz, z) in field.z_m.iter().enumerate() {
-        for (iy, y) in field.y_m.iter().enumerate() {
-            let v = field.velocity_at(iy, iz);
-            let _ = writeln!(
-                s,
-                "{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
-                field.plane.x_m,
-                y,
-                z,
-                v[0],
-                v[1],
-                v[2],
-                field.vorticity_at(iy, iz)
-            );
+    for (g, plane) in fields.iter().zip(plane_numbers(fields)) {
+        let front = format!(
+            "{plane},{},{}",
+            cell(g.phase, Style::Exponent),
+            cell(g.time_s, Style::Exponent)
+        );
+        for (iz, z) in g.z_m.iter().enumerate() {
+            for (iy, y) in g.y_m.iter().enumerate() {
+                let v = g.velocity_at(iy, iz);
+                s.push_str(&front);
+                for x in [
+                    g.plane.x_m,
+                    *y,
+                    *z,
+                    v[0],
+                    v[1],
+                    v[2],
+                    g.vorticity_at(iy, iz),
+                ] {
+                    s.push(',');
+                    s.push_str(&cell(x, Style::Exponent));
+                }
+                s.push('\n');
+            }
         }
     }
     s
 }
 
-/// Every plane of a wake case as one table: the planes' rows, in order,
-/// under one [`FIELD_CSV_HEADER`].
-pub fn fields_csv(fields: &[FieldGrid]) -> String {
-    let mut text = String::new();
-    for (k, f) in fields.iter().enumerate() {
-        let csv = field_csv(f);
-        let body = if k == 0 {
-            csv.as_str()
-        } else {
-            csv.split_once('\n').map_or("", |x| x.1)
-        };
-        text.push_str(body);
-    }
-    text
+/// Every grid as a legacy UNSTRUCTURED_GRID (see the module docs).
+pub fn fields_vtk(fields: &[FieldGrid], title: &str) -> String {
+    vtk::unstructured(&super::wake_vtk::fields_mesh(fields), title)
 }
 
 /// The markers' connectivity: filament polylines and wake-surface quads
@@ -245,69 +274,6 @@ pub fn wake_vtk(markers: &[Marker], title: &str) -> String {
         }
     }
     vtk_point_data(&mut s, markers);
-    s
-}
-
-/// The same points and data as [`wake_vtk`] as a legacy UNSTRUCTURED_GRID,
-/// for readers without POLYDATA support (meshio reads legacy VTK only in this
-/// form): markers as VTK_VERTEX (1), each filament polyline as its two-point
-/// VTK_LINE (3) pieces (meshio has no VTK_POLY_LINE), the surface as VTK_QUAD (9).
-pub fn wake_vtk_unstructured(markers: &[Marker], title: &str) -> String {
-    let n = markers.len();
-    let mesh = WakeMesh::new(markers);
-    let pieces: Vec<[usize; 2]> = mesh
-        .lines
-        .iter()
-        .flat_map(|l| l.windows(2).map(|w| [w[0], w[1]]))
-        .collect();
-    let mut s = String::with_capacity(220 * (n + 1));
-    vtk::header(&mut s, title, "UNSTRUCTURED_GRID");
-    vtk_points(&mut s, markers);
-    let cells = n + pieces.len() + mesh.quads.len();
-    let size = 2 * n + 3 * pieces.len() + 5 * mesh.quads.len();
-    let _ = writeln!(s, "CELLS {cells} {size}");
-    for i in 0..n {
-        let _ = writeln!(s, "1 {i}");
-    }
-    for p in &pieces {
-        let _ = writeln!(s, "2 {} {}", p[0], p[1]);
-    }
-    for q in &mesh.quads {
-        let _ = writeln!(s, "4 {} {} {} {}", q[0], q[1], q[2], q[3]);
-    }
-    let _ = writeln!(s, "CELL_TYPES {cells}");
-    for (count, kind) in [(n, 1), (pieces.len(), 3), (mesh.quads.len(), 9)] {
-        for _ in 0..count {
-            let _ = writeln!(s, "{kind}");
-        }
-    }
-    vtk_point_data(&mut s, markers);
-    s
-}
-
-/// Legacy VTK STRUCTURED_POINTS of a field plane.
-pub fn field_vtk(field: &FieldGrid, title: &str) -> String {
-    let (ny, nz) = (field.plane.ny, field.plane.nz);
-    let (dy, dz) = field.plane.spacing_m();
-    let mut s = String::with_capacity(80 * (ny * nz + 1));
-    vtk::header(&mut s, title, "STRUCTURED_POINTS");
-    let _ = writeln!(s, "DIMENSIONS 1 {ny} {nz}");
-    let _ = writeln!(
-        s,
-        "ORIGIN {:e} {:e} {:e}",
-        field.plane.x_m, field.plane.y_range_m[0], field.plane.z_range_m[0]
-    );
-    let _ = writeln!(s, "SPACING 1e0 {dy:e} {dz:e}");
-    let _ = writeln!(s, "POINT_DATA {}", ny * nz);
-    let _ = writeln!(s, "VECTORS induced_velocity_ms double");
-    for v in &field.velocity_ms {
-        let _ = writeln!(s, "{:e} {:e} {:e}", v[0], v[1], v[2]);
-    }
-    let _ = writeln!(s, "SCALARS vorticity_x_per_s double 1");
-    let _ = writeln!(s, "LOOKUP_TABLE default");
-    for w in &field.vorticity_x_per_s {
-        let _ = writeln!(s, "{w:e}");
-    }
     s
 }
 

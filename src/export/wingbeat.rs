@@ -12,7 +12,8 @@
 //!   edge; x, y, z).
 //! * Paths CSV: one row per instant: `sample, phase, time_s, stroke`, then
 //!   `tip_*_m`, `wrist_*_m`, `shoulder_*_m` and `tip_radius_m` (tip to shoulder).
-//! * VTK POLYDATA: postures as one closed outline polyline per instant
+//! * VTK (legacy POLYDATA, XML `.vtp` and `.vtu`, the same polylines):
+//!   postures as one closed outline polyline per instant
 //!   (leading edge root → tip, trailing edge back), point scalar `phase`,
 //!   cell scalars `phase`, `posture` and `downstroke` (1 downstroke, 0
 //!   otherwise); paths as two polylines (cell scalar `point`: 0 tip, 1 wrist),
@@ -24,8 +25,10 @@
 
 use serde_json::{json, Value};
 
+use super::number::{cell, Style};
+use super::request::{instants_for, Format, FrameChoice, PictureOptions, What};
 use super::vtk::Polylines;
-use super::ExportError;
+use super::{pretty, ExportError};
 use crate::model::geometry::{PathFrame, PathSample, Point, Posture, Stroke};
 use crate::study::replay::{self, SolutionWing};
 use crate::study::results::StudyResults;
@@ -77,7 +80,7 @@ const PATH_HEADER: [&str; 14] = [
 ];
 
 fn num(x: f64) -> String {
-    format!("{x:.9e}")
+    cell(x, Style::Digits10)
 }
 
 fn xyz(p: Point) -> [String; 3] {
@@ -235,4 +238,61 @@ pub fn vtk_title(what: &str, info: &PictureInfo) -> String {
         PathFrame::FlightPath { speed_ms, .. } => format!("still-air axes, V = {speed_ms} m/s"),
     };
     format!("wingbeat {what} of {} ({frame}, metres)", info.source)
+}
+
+/// The polylines of a picture in a VTK format (legacy POLYDATA, `.vtp` or `.vtu`).
+fn vtk_bytes(lines: &Polylines, format: Format, title: &str) -> Vec<u8> {
+    match format {
+        Format::Vtp => lines.mesh().vtp().into_bytes(),
+        Format::Vtu => lines.mesh().vtu().into_bytes(),
+        _ => lines.polydata(title).into_bytes(),
+    }
+}
+
+/// The bytes of a picture export (`What::Postures` or `What::Paths`) of one
+/// wing: geometry of its stored kinematics, no aerodynamics.
+pub fn picture_bytes(
+    wing: &SolutionWing,
+    what: What,
+    format: Format,
+    options: PictureOptions,
+) -> Result<Vec<u8>, ExportError> {
+    let n = instants_for(what, options.instants)?;
+    let frame = match options.frame {
+        FrameChoice::Body => PathFrame::Body,
+        FrameChoice::StillAir => PathFrame::still_air(wing.condition.speed_ms),
+    };
+    let g = &wing.geometry;
+    let info = PictureInfo {
+        source: wing.id.clone(),
+        frame,
+        wing_length_m: g.wing_length_m(),
+        wrist_m: g.wrist_m(),
+    };
+    let k = &wing.kinematics;
+    if what == What::Postures {
+        let postures = g.postures(k, n, frame);
+        return match format {
+            Format::Csv => postures_csv(&postures),
+            Format::Json => pretty(&postures_json(&info, &postures)),
+            _ => Ok(vtk_bytes(
+                &postures_polylines(&postures),
+                format,
+                &vtk_title("postures", &info),
+            )),
+        };
+    }
+    let samples = g.paths(k, n, frame);
+    match format {
+        Format::Csv => paths_csv(&samples),
+        Format::Json => pretty(&paths_json(&info, &samples)),
+        _ => {
+            let closed = frame == PathFrame::Body && k.frequency_hz > 0.0;
+            Ok(vtk_bytes(
+                &paths_polylines(&samples, closed),
+                format,
+                &vtk_title("paths", &info),
+            ))
+        }
+    }
 }

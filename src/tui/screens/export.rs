@@ -219,9 +219,7 @@ impl ExportDialog {
             solution,
             pictures: PictureOptions::default(),
         };
-        let bytes = export::render(&source, &request)
-            .map_err(|e| e.to_string())?
-            .bytes;
+        let rendered = export::render(&source, &request).map_err(|e| e.to_string())?;
         let path = PathBuf::from(self.path.trim());
         if path.as_os_str().is_empty() {
             return Err("the path is empty (Ctrl-U restores the default)".into());
@@ -231,11 +229,13 @@ impl ExportDialog {
         } else {
             path
         };
-        if let Some(dir) = path.parent() {
-            std::fs::create_dir_all(dir)
-                .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        for (file, bytes) in rendered.files(&path).map_err(|e| e.to_string())? {
+            if let Some(dir) = file.parent() {
+                std::fs::create_dir_all(dir)
+                    .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            }
+            session::write_atomic(&file, &bytes).map_err(|e| e.to_string())?;
         }
-        session::write_atomic(&path, &bytes).map_err(|e| e.to_string())?;
         Ok(path)
     }
 
