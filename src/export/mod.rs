@@ -19,6 +19,7 @@
 //! | module | what |
 //! |---|---|
 //! | [`request`] | what, format, request; the dispatch to the renderers below |
+//! | [`document`] | what an export says about itself (`info`, sidecars) and the JSON export documents |
 //! | [`solutions`] | the solutions table (CSV) |
 //! | [`history`] | time histories: columns, stored tables, CSV and JSON |
 //! | [`tables`] | the study's tables (CSV, JSON) |
@@ -30,6 +31,7 @@
 //! | [`vtk_xml`] | VTK XML files and collections |
 //! | [`number`] | numbers in CSV cells |
 
+pub mod document;
 pub mod history;
 pub mod number;
 pub mod request;

@@ -3,6 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
+use super::document::{
+    sidecar_bytes, sidecar_path, ExportInfo, HistoriesDocument, PointSolutions, SolutionsDocument,
+    EXPORT_SCHEMA_VERSION,
+};
 use super::history::{HistoryColumns, HistoryTable};
 use super::vtk_xml::Collection;
 use super::{pretty, solutions, wake_render, wingbeat as wx, ExportError};
@@ -177,8 +181,8 @@ pub enum Content {
     Collection(Collection),
 }
 
-/// The content of an export, its default file stem (`kinematics-0.1`) and
-/// the extension of its file.
+/// The content of an export, its default file stem (`kinematics-0.1`), the
+/// extension of its file and what it is.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rendered {
     /// Default file name without extension.
@@ -187,15 +191,27 @@ pub struct Rendered {
     pub extension: &'static str,
     /// The file, or the collection.
     pub content: Content,
+    /// What it is and what produced it: in a JSON export's `info`, else in
+    /// its sidecar.
+    pub info: ExportInfo,
+    /// The content does not carry the info (CSV, VTK, a collection, the
+    /// field JSON array): the export is written with a sidecar
+    /// ([`Rendered::files`]).
+    pub sidecar: bool,
 }
 
 impl Rendered {
-    /// One file of `format`.
-    pub fn file(name: String, format: Format, bytes: Vec<u8>) -> Rendered {
+    /// An export of `request` with `content` and `info`; the sidecar is
+    /// decided here, for every export alike.
+    pub fn new(name: String, request: &Request, content: Content, info: ExportInfo) -> Rendered {
+        // A JSON document carries its info, but the field planes are a bare array.
+        let sidecar = request.format != Format::Json || request.what == What::Field;
         Rendered {
             name,
-            extension: format.extension(),
-            content: Content::File(bytes),
+            extension: request.format.file_extension(request.what),
+            content,
+            info,
+            sidecar,
         }
     }
 
@@ -216,12 +232,13 @@ impl Rendered {
     /// collection's pieces go into the directory `path` without its
     /// extension (`exports/wake-series-0/frame-0000.vtp` beside
     /// `exports/wake-series-0.pvd`), then its index, which names them
-    /// relative to itself.
+    /// relative to itself; last the sidecar `PATH.meta.json` when the
+    /// export needs one (one per collection, beside its index).
     /// A collection's `path` must end in its extension (the pieces'
     /// directory is the path without it).
     pub fn files(&self, path: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>, ExportError> {
-        match &self.content {
-            Content::File(bytes) => Ok(vec![(path.to_path_buf(), bytes.clone())]),
+        let mut files = match &self.content {
+            Content::File(bytes) => vec![(path.to_path_buf(), bytes.clone())],
             Content::Collection(c) => {
                 if path.extension().and_then(|e| e.to_str()) != Some(self.extension) {
                     return Err(ExportError::CollectionPath {
@@ -239,9 +256,13 @@ impl Rendered {
                     .map(|p| (dir.join(&p.file), p.bytes.clone()))
                     .collect();
                 files.push((path.to_path_buf(), c.index(&stem)));
-                Ok(files)
+                files
             }
+        };
+        if self.sidecar {
+            files.push((sidecar_path(path), sidecar_bytes(&self.info, path)?));
         }
+        Ok(files)
     }
 }
 
@@ -275,45 +296,73 @@ pub fn check_format(what: What, format: Format) -> Result<(), ExportError> {
 /// file per table: see [`super::tables`]).
 pub fn render(source: &Source, request: &Request) -> Result<Rendered, ExportError> {
     check_format(request.what, request.format)?;
+    let info = |solution: Option<String>| {
+        ExportInfo::new(
+            source.session,
+            source.results,
+            request.what,
+            request.format,
+            solution,
+        )
+    };
+    let file = |name: String, bytes: Vec<u8>, info: ExportInfo| {
+        Rendered::new(name, request, Content::File(bytes), info)
+    };
     match request.what {
         What::Tables => Err(ExportError::Unsupported(
             "--what tables writes one file per table; use `wingbeat export`",
         )),
-        What::Wake | What::WakeSeries | What::Field => wake_render::render(source.session, request),
+        What::Wake | What::WakeSeries | What::Field => {
+            wake_render::render(source.session, request, &info)
+        }
         What::Postures | What::Paths => {
             let id = solution_or_default(source.results, request.solution)?;
             let wing = wx::solution_wing(source.results, &id)?;
-            let bytes = wx::picture_bytes(&wing, request.what, request.format, request.pictures)?;
-            Ok(Rendered::file(
-                default_name(request.what, &id),
-                request.format,
-                bytes,
-            ))
+            let info = info(Some(id.clone()));
+            let bytes = wx::picture_bytes(&wing, request, &info)?;
+            Ok(file(default_name(request.what, &id), bytes, info))
         }
-        What::Solutions => Ok(Rendered::file(
-            default_name(What::Solutions, ""),
-            request.format,
-            solutions_bytes(source.results, request.format)?,
-        )),
-        What::Kinematics | What::Forces => render_histories(source, request),
+        What::Solutions => {
+            let info = info(None);
+            let bytes = solutions_bytes(source.results, request.format, &info)?;
+            Ok(file(default_name(What::Solutions, ""), bytes, info))
+        }
+        What::Kinematics | What::Forces => {
+            let (bytes, name, info) = render_histories(source, request, &info)?;
+            Ok(file(name, bytes, info))
+        }
     }
 }
 
-fn solutions_bytes(results: &StudyResults, format: Format) -> Result<Vec<u8>, ExportError> {
+/// What a renderer returns: the bytes, the default file stem, the info.
+type Parts = (Vec<u8>, String, ExportInfo);
+
+/// The [`ExportInfo`] of a renderer's export of a solution (or none).
+pub type InfoOf<'a> = &'a dyn Fn(Option<String>) -> ExportInfo;
+
+fn solutions_bytes(
+    results: &StudyResults,
+    format: Format,
+    info: &ExportInfo,
+) -> Result<Vec<u8>, ExportError> {
     if format == Format::Csv {
         return solutions::to_csv(results);
     }
-    let points: Vec<_> = results
+    let points = results
         .points
         .iter()
-        .map(|p| {
-            serde_json::json!({
-                "index": p.index, "condition": p.condition,
-                "solutions": p.solutions, "rejected": p.rejected,
-            })
+        .map(|p| PointSolutions {
+            index: p.index,
+            condition: p.condition.clone(),
+            solutions: p.solutions.clone(),
+            rejected: p.rejected.clone(),
         })
         .collect();
-    pretty(&serde_json::json!({ "points": points }))
+    pretty(&serde_json::to_value(SolutionsDocument {
+        schema_version: EXPORT_SCHEMA_VERSION,
+        info: info.clone(),
+        points,
+    })?)
 }
 
 /// `solution`, or the best solution of the first point.
@@ -327,7 +376,11 @@ pub fn solution_or_default(
     }
 }
 
-fn render_histories(source: &Source, request: &Request) -> Result<Rendered, ExportError> {
+fn render_histories(
+    source: &Source,
+    request: &Request,
+    info: InfoOf,
+) -> Result<Parts, ExportError> {
     let id = solution_or_default(source.results, request.solution)?;
     let table = (source.histories)(&id)?;
     let columns = if request.what == What::Kinematics {
@@ -335,18 +388,17 @@ fn render_histories(source: &Source, request: &Request) -> Result<Rendered, Expo
     } else {
         HistoryColumns::Forces
     };
+    let info = info(Some(id.clone()));
     let bytes = match request.format {
         Format::Csv => table.to_csv(columns)?,
-        _ => pretty(&serde_json::json!({
-            "solution": id,
-            "histories": table.to_json(columns)?,
-        }))?,
+        _ => pretty(&serde_json::to_value(HistoriesDocument {
+            schema_version: EXPORT_SCHEMA_VERSION,
+            info: info.clone(),
+            solution: id.clone(),
+            histories: table.document(columns)?,
+        })?)?,
     };
-    Ok(Rendered::file(
-        default_name(request.what, &id),
-        request.format,
-        bytes,
-    ))
+    Ok((bytes, default_name(request.what, &id), info))
 }
 
 /// Checks `--instants` for `what` (postures or paths) and returns it (or the default).

@@ -2,7 +2,8 @@
 //! (`wake-series-N.json`) or its field planes (`field-N.json`) — rendered in
 //! the format asked for.
 
-use super::request::{default_name, Content, Format, Rendered, Request, What};
+use super::document::{WakeDocument, WakeSeriesDocument, EXPORT_SCHEMA_VERSION};
+use super::request::{default_name, Content, Format, InfoOf, Rendered, Request, What};
 use super::{wake as wk, wake_vtk, ExportError};
 use crate::session::{names, Session};
 use crate::wake::field::FieldGrid;
@@ -17,8 +18,9 @@ fn case_number(request: &Request) -> Result<usize, ExportError> {
 
 /// Wake markers, the wake series or field planes of wake case
 /// `request.solution` (default `0`).
-pub fn render(session: &Session, request: &Request) -> Result<Rendered, ExportError> {
+pub fn render(session: &Session, request: &Request, info: InfoOf) -> Result<Rendered, ExportError> {
     let index = case_number(request)?;
+    let info = info(Some(index.to_string()));
     let missing = || ExportError::NoWakeCase {
         session: session.id().to_string(),
         index,
@@ -42,7 +44,11 @@ pub fn render(session: &Session, request: &Request) -> Result<Rendered, ExportEr
                     })?;
             match format {
                 Format::Csv => Content::File(wk::series_csv(&series).into_bytes()),
-                Format::Json => Content::File(serde_json::to_vec(&series)?),
+                Format::Json => Content::File(serde_json::to_vec(&WakeSeriesDocument {
+                    schema_version: EXPORT_SCHEMA_VERSION,
+                    info: info.clone(),
+                    series,
+                })?),
                 _ => Content::Collection(wake_vtk::series_collection(&series, unstructured)),
             }
         }
@@ -52,7 +58,11 @@ pub fn render(session: &Session, request: &Request) -> Result<Rendered, ExportEr
                 .map_err(|_| missing())?;
             Content::File(match format {
                 Format::Csv => wk::markers_csv(&wake.markers).into_bytes(),
-                Format::Json => wk::wake_json(&wake)?.into_bytes(),
+                Format::Json => serde_json::to_vec(&WakeDocument {
+                    schema_version: EXPORT_SCHEMA_VERSION,
+                    info: info.clone(),
+                    wake,
+                })?,
                 Format::Vtk => wk::wake_vtk(&wake.markers, &title).into_bytes(),
                 _ => wake_vtk::wake_xml(&wake.markers, wake.time_s, unstructured),
             })
@@ -73,9 +83,5 @@ pub fn render(session: &Session, request: &Request) -> Result<Rendered, ExportEr
             }
         }
     };
-    Ok(Rendered {
-        name,
-        extension: format.file_extension(request.what),
-        content,
-    })
+    Ok(Rendered::new(name, request, content, info))
 }

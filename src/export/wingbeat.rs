@@ -23,22 +23,26 @@
 //! The wing comes from a stored solution ([`solution_wing`]): geometry of
 //! its kinematics on its bird's planform, no aerodynamics.
 
-use serde_json::{json, Value};
+use serde_json::Value;
 
+use super::document::{
+    ExportInfo, PathsDocument, PictureDocumentInfo, PosturesDocument, EXPORT_SCHEMA_VERSION,
+};
 use super::number::{cell, Style};
-use super::request::{instants_for, Format, FrameChoice, PictureOptions, What};
+use super::request::{instants_for, Format, FrameChoice, Request, What};
 use super::vtk::Polylines;
 use super::{pretty, ExportError};
 use crate::model::geometry::{PathFrame, PathSample, Point, Posture, Stroke};
 use crate::study::replay::{self, SolutionWing};
 use crate::study::results::StudyResults;
 
-/// The wing of the stored solution `id`: its bird's planform at the study's
-/// resolution, its kinematics and flight condition — what postures and
+/// The wing of the stored solution `id`: its bird's planform (the bird the
+/// run recorded) at the study's resolution, its kinematics and flight condition — what postures and
 /// paths are drawn from. Geometry only: nothing here evaluates the
 /// aerodynamic model, so the workbench draws its pictures through this.
 pub fn solution_wing(results: &StudyResults, id: &str) -> Result<SolutionWing, ExportError> {
-    replay::wing_of(results, id, &crate::preset::bird::resolve).map_err(ExportError::Solution)
+    let resolve = crate::preset::provenance::bird_resolver(results);
+    replay::wing_of(results, id, &resolve).map_err(ExportError::Solution)
 }
 
 const POSTURE_HEADER: [&str; 18] = [
@@ -153,28 +157,41 @@ pub struct PictureInfo {
 }
 
 impl PictureInfo {
-    fn json(&self) -> Value {
-        json!({
-            "source": self.source,
-            "frame": self.frame,
-            "wing_length_m": self.wing_length_m,
-            "wrist_m": self.wrist_m,
-            "axes": "freestream: x0 forward, y0 towards the modelled (left) wing, z0 up; metres",
-        })
+    /// The `info` of a JSON export of this picture, with `export`'s.
+    fn document_info(&self, export: &ExportInfo) -> PictureDocumentInfo {
+        PictureDocumentInfo {
+            source: self.source.clone(),
+            frame: self.frame,
+            axes: "freestream: x0 forward, y0 towards the modelled (left) wing, z0 up; metres"
+                .into(),
+            wing_length_m: self.wing_length_m,
+            wrist_m: self.wrist_m,
+            export: export.clone(),
+        }
     }
 }
 
-/// Postures as one JSON document: `info` and `postures` (each with `index`,
-/// `stroke` and the `pose`: phase, time, joint angles, shoulder, wrist, tip
-/// and the stations' edges).
-pub fn postures_json(info: &PictureInfo, postures: &[Posture]) -> Value {
-    json!({ "info": info.json(), "postures": postures })
+/// Postures as one JSON document: `schema_version`, `info` (the picture and
+/// `export`) and `postures` (each with `index`, `stroke` and the `pose`:
+/// phase, time, joint angles, shoulder, wrist, tip and the stations' edges).
+pub fn postures_json(info: &PictureInfo, postures: &[Posture], export: &ExportInfo) -> Value {
+    serde_json::to_value(PosturesDocument {
+        schema_version: EXPORT_SCHEMA_VERSION,
+        info: info.document_info(export),
+        postures: postures.to_vec(),
+    })
+    .unwrap_or(Value::Null)
 }
 
-/// Paths as one JSON document: `info` and `samples` (phase, time, stroke,
-/// tip, wrist, shoulder).
-pub fn paths_json(info: &PictureInfo, samples: &[PathSample]) -> Value {
-    json!({ "info": info.json(), "samples": samples })
+/// Paths as one JSON document: `schema_version`, `info` (the picture and
+/// `export`) and `samples` (phase, time, stroke, tip, wrist, shoulder).
+pub fn paths_json(info: &PictureInfo, samples: &[PathSample], export: &ExportInfo) -> Value {
+    serde_json::to_value(PathsDocument {
+        schema_version: EXPORT_SCHEMA_VERSION,
+        info: info.document_info(export),
+        samples: samples.to_vec(),
+    })
+    .unwrap_or(Value::Null)
 }
 
 fn downstroke(s: Stroke) -> f64 {
@@ -250,13 +267,14 @@ fn vtk_bytes(lines: &Polylines, format: Format, title: &str) -> Vec<u8> {
 }
 
 /// The bytes of a picture export (`What::Postures` or `What::Paths`) of one
-/// wing: geometry of its stored kinematics, no aerodynamics.
+/// wing: geometry of its stored kinematics, no aerodynamics; a JSON
+/// document carries `export` in its `info`.
 pub fn picture_bytes(
     wing: &SolutionWing,
-    what: What,
-    format: Format,
-    options: PictureOptions,
+    request: &Request,
+    export: &ExportInfo,
 ) -> Result<Vec<u8>, ExportError> {
+    let (what, format, options) = (request.what, request.format, request.pictures);
     let n = instants_for(what, options.instants)?;
     let frame = match options.frame {
         FrameChoice::Body => PathFrame::Body,
@@ -274,7 +292,7 @@ pub fn picture_bytes(
         let postures = g.postures(k, n, frame);
         return match format {
             Format::Csv => postures_csv(&postures),
-            Format::Json => pretty(&postures_json(&info, &postures)),
+            Format::Json => pretty(&postures_json(&info, &postures, export)),
             _ => Ok(vtk_bytes(
                 &postures_polylines(&postures),
                 format,
@@ -285,7 +303,7 @@ pub fn picture_bytes(
     let samples = g.paths(k, n, frame);
     match format {
         Format::Csv => paths_csv(&samples),
-        Format::Json => pretty(&paths_json(&info, &samples)),
+        Format::Json => pretty(&paths_json(&info, &samples, export)),
         _ => {
             let closed = frame == PathFrame::Body && k.frequency_hz > 0.0;
             Ok(vtk_bytes(

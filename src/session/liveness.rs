@@ -210,11 +210,13 @@ mod tests {
             units: Vec::new(),
             missing_units: Vec::new(),
             merged_from: Vec::new(),
+            provenance: None,
         }
     }
 
     fn progress(pid: u32, at: SystemTime) -> Option<Progress> {
         Some(Progress {
+            schema_version: 1,
             units_done: 1,
             units_total: 2,
             best_objective: None,

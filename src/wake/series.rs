@@ -39,7 +39,7 @@ use crate::model::geometry::Point;
 pub const MAX_MARKER_STATES: usize = 16_384;
 
 /// The wake at every stored step of one run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct WakeSeries {
     /// Steps between frames (the last frame, at the end, may be closer).
     pub every_steps: usize,
@@ -59,7 +59,7 @@ pub struct WakeSeries {
 }
 
 /// The left wing's markers at one step.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct WakeFrame {
     /// Step of the march (0-based).
     pub step: usize,

@@ -2,7 +2,8 @@
 //! paths), format (CSV, JSON, VTK for postures and paths) and path (default
 //! `exports/` in the session directory). The bytes come from
 //! [`crate::export::render`], the code path of `wingbeat export`, and are
-//! written with [`session::write_atomic`]. Kinematics and forces are the
+//! written with [`session::write_atomic`], a CSV or VTK file with its
+//! sidecar `FILE.meta.json` as `wingbeat export` writes it. Kinematics and forces are the
 //! time histories the run stored in the session (`histories-ID.json`);
 //! nothing here evaluates the model, and a session without stored
 //! histories says so (`wingbeat export` replays them).
