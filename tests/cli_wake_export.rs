@@ -75,6 +75,14 @@ fn export(h: &Home, session: &Path, what: &str, format: &str) -> PathBuf {
     PathBuf::from(ok(&out))
 }
 
+/// `wingbeat export SESSION --what WHAT --format FORMAT --out OUT`.
+fn export_to(h: &Home, session: &Path, what: &str, format: &str, out: &Path) -> Output {
+    let s = session.to_str().unwrap();
+    let o = out.to_str().unwrap();
+    let args = ["export", s, "--what", what, "--format", format, "--out", o];
+    wingbeat(h.dir.path(), &args)
+}
+
 const MARKERS: usize = 2 * K * RELEASES * BEATS;
 
 #[test]
@@ -95,7 +103,7 @@ for f, reader in zip(sys.argv[1:], [vtk.vtkXMLPolyDataReader(), vtk.vtkXMLUnstru
     d = reader.GetOutput()
     pd = d.GetPointData()
     names = sorted(pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays()))
-    print(type(d).__name__, d.GetNumberOfPoints(), d.GetNumberOfCells(), ",".join(names), repr(pd.GetArray("release_time_s").GetRange()[1]))
+    print(d.GetClassName(), d.GetNumberOfPoints(), d.GetNumberOfCells(), ",".join(names), repr(pd.GetArray("release_time_s").GetRange()[1]))
 "#;
         let lines = readers::run_python("vtk", script, &[&vtp, &vtu, &legacy]);
         // Vertices, K polylines per wing, (K − 1) × (rows − 1) quads per wing.
@@ -154,22 +162,22 @@ for f in sys.argv[1:]:
 fn the_wake_series_plays_in_pyvista_and_every_piece_opens_in_vtk_and_meshio() {
     let (h, s) = wake_home();
     let pvd = export(&h, &s, "wake-series", "vtp");
-    let pvd_u = {
-        let out = wingbeat(
-            h.dir.path(),
-            &[
-                "export",
-                s.to_str().unwrap(),
-                "--what",
-                "wake-series",
-                "--format",
-                "vtu",
-                "--out",
-                h.dir.path().join("series-u.pvd").to_str().unwrap(),
-            ],
-        );
-        PathBuf::from(ok(&out))
-    };
+    let pvd_u = PathBuf::from(ok(&export_to(
+        &h,
+        &s,
+        "wake-series",
+        "vtu",
+        &h.dir.path().join("series-u.pvd"),
+    )));
+    // The collection's info: one sidecar beside its index.
+    let meta: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(h.dir.path().join("series-u.pvd.meta.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(meta["schema_version"], 1);
+    assert_eq!(meta["file"], "series-u.pvd");
+    assert_eq!(meta["info"]["what"], "wake-series");
+    assert_eq!(meta["info"]["solution"], "0");
     assert!(
         pvd.ends_with("exports/wake-series-0.pvd"),
         "{}",
@@ -260,7 +268,7 @@ for i in range(mb.GetNumberOfBlocks()):
     b = mb.GetBlock(i)
     fd = b.GetFieldData()
     name = mb.GetMetaData(i).Get(vtk.vtkCompositeDataSet.NAME())
-    print(type(b).__name__, b.GetNumberOfPoints(), b.GetDimensions(), fd.GetArray("plane").GetValue(0), fd.GetArray("phase").GetValue(0), name)
+    print(b.GetClassName(), b.GetNumberOfPoints(), b.GetExtent(), fd.GetArray("plane").GetValue(0), fd.GetArray("phase").GetValue(0), name)
 u = vtk.vtkXMLUnstructuredGridReader(); u.SetFileName(sys.argv[2]); u.Update()
 g = u.GetOutput()
 print(g.GetNumberOfPoints(), g.GetNumberOfCells(), g.GetPointData().GetArray("grid").GetRange())
@@ -271,10 +279,10 @@ print(l.GetOutput().GetNumberOfPoints(), l.GetOutput().GetPointData().GetArray("
         assert_eq!(
             lines[..grids],
             [
-                "vtkStructuredGrid 1681 (1, 41, 41) 0.0 0.25 plane 0 (x = -0.5 m), phase 0.25",
-                "vtkStructuredGrid 1681 (1, 41, 41) 1.0 0.25 plane 1 (x = -1 m), phase 0.25",
-                "vtkStructuredGrid 1681 (1, 41, 41) 0.0 0.75 plane 0 (x = -0.5 m), phase 0.75",
-                "vtkStructuredGrid 1681 (1, 41, 41) 1.0 0.75 plane 1 (x = -1 m), phase 0.75",
+                "vtkStructuredGrid 1681 (0, 0, 0, 40, 0, 40) 0.0 0.25 plane 0 (x = -0.5 m), phase 0.25",
+                "vtkStructuredGrid 1681 (0, 0, 0, 40, 0, 40) 1.0 0.25 plane 1 (x = -1 m), phase 0.25",
+                "vtkStructuredGrid 1681 (0, 0, 0, 40, 0, 40) 0.0 0.75 plane 0 (x = -0.5 m), phase 0.75",
+                "vtkStructuredGrid 1681 (0, 0, 0, 40, 0, 40) 1.0 0.75 plane 1 (x = -1 m), phase 0.75",
             ]
         );
         assert_eq!(
@@ -324,7 +332,7 @@ f = pd.read_csv(sys.argv[1])
 assert all(str(t) in ("int64", "float64") for t in f.dtypes), f.dtypes
 print(list(f.columns))
 print(f.groupby(["plane", "phase"]).size().to_dict())
-print(sorted(f.groupby("plane")["x_m"].unique().map(tuple).to_dict().items()))
+print(sorted((int(p), sorted(float(x) for x in xs)) for p, xs in f.groupby("plane")["x_m"].unique().items()))
 w = pd.read_csv(sys.argv[2])
 print(len(w), w["wing"].unique().tolist())
 s = pd.read_csv(sys.argv[3])
@@ -339,7 +347,7 @@ print(s["frame"].nunique(), len(s[s["frame"] == s["frame"].max()]))
         lines[1],
         "{(0, 0.25): 1681, (0, 0.75): 1681, (1, 0.25): 1681, (1, 0.75): 1681}"
     );
-    assert_eq!(lines[2], "[(0, (-0.5,)), (1, (-1.0,))]");
+    assert_eq!(lines[2], "[(0, [-0.5]), (1, [-1.0])]");
     assert_eq!(lines[3], format!("{MARKERS} ['left', 'right']"));
     assert_eq!(
         lines[4],
@@ -392,19 +400,7 @@ fn a_wake_without_a_series_and_a_wrong_format_say_so() {
         );
     }
     // A collection's path must name its index file.
-    let out = wingbeat(
-        h.dir.path(),
-        &[
-            "export",
-            s.to_str().unwrap(),
-            "--what",
-            "field",
-            "--format",
-            "vts",
-            "--out",
-            h.dir.path().join("planes").to_str().unwrap(),
-        ],
-    );
+    let out = export_to(&h, &s, "field", "vts", &h.dir.path().join("planes"));
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("give a path ending in .vtm"), "{err}");

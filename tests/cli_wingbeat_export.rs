@@ -202,22 +202,7 @@ fn vtk_exports_read_back_with_vtks_reader() {
     let postures = dir.join("postures.vtk");
     let paths = dir.join("paths.vtk");
     for (what, file) in [("postures", &postures), ("paths", &paths)] {
-        let out = wingbeat(
-            dir,
-            &[
-                "export",
-                WINGBEATS,
-                "--what",
-                what,
-                "--solution",
-                "1.1",
-                "--format",
-                "vtk",
-                "--out",
-                file.to_str().unwrap(),
-            ],
-        );
-        assert!(out.status.success(), "{}", stderr(&out));
+        export_picture(dir, what, "vtk", file);
     }
     let script = r#"
 import sys, vtk
@@ -247,6 +232,26 @@ for f in sys.argv[1:]:
     assert_eq!(lines[1], "202 2 downstroke,phase point 0.0 0.99");
 }
 
+/// `wingbeat export WINGBEATS --what WHAT --solution 1.1 --format FORMAT
+/// --out FILE`, which must succeed.
+fn export_picture(home: &Path, what: &str, format: &str, file: &Path) {
+    let f = file.to_str().unwrap();
+    let args = [
+        "export",
+        WINGBEATS,
+        "--what",
+        what,
+        "--solution",
+        "1.1",
+        "--format",
+        format,
+        "--out",
+        f,
+    ];
+    let out = wingbeat(home, &args);
+    assert!(out.status.success(), "{}", stderr(&out));
+}
+
 /// The same postures and paths as VTK XML: `.vtp` through VTK's XML reader
 /// and PyVista, `.vtu` through meshio, as `wingbeat export` writes them.
 #[test]
@@ -257,22 +262,7 @@ fn vtk_xml_exports_read_back_with_vtk_pyvista_and_meshio() {
     for what in ["postures", "paths"] {
         for format in ["vtp", "vtu"] {
             let file = dir.join(format!("{what}.{format}"));
-            let out = wingbeat(
-                dir,
-                &[
-                    "export",
-                    WINGBEATS,
-                    "--what",
-                    what,
-                    "--solution",
-                    "1.1",
-                    "--format",
-                    format,
-                    "--out",
-                    file.to_str().unwrap(),
-                ],
-            );
-            assert!(out.status.success(), "{}", stderr(&out));
+            export_picture(dir, what, format, &file);
             files.push(file);
         }
     }

@@ -1,7 +1,8 @@
 //! Independent readers of the exported files (python3 `vtk` — ParaView's
-//! reader — and `meshio`). On a developer machine without them a test notes
-//! it and passes; with `WINGBEAT_REQUIRE_READERS=1` (set by `.ci/run`, which
-//! installs both) a missing reader fails the test instead.
+//! readers — `pyvista`, `meshio`, `pandas`, `matplotlib`). On a developer
+//! machine without them a test notes it and passes; with
+//! `WINGBEAT_REQUIRE_READERS=1` (set by `.ci/run`, which installs them all)
+//! a missing reader fails the test instead.
 #![allow(dead_code)]
 
 use std::path::Path;
