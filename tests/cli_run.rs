@@ -3,7 +3,7 @@
 
 mod cli_support;
 
-use cli_support::{comparable, json, wingbeat};
+use cli_support::{comparable, json, wingbeat, SMALL_SWEEP};
 use std::path::{Path, PathBuf};
 use std::process::Output;
 use std::time::{Duration, Instant};
@@ -11,20 +11,6 @@ use std::time::{Duration, Instant};
 fn home(name: &str) -> PathBuf {
     cli_support::home("cli-run", name)
 }
-
-/// A small sweep: 3 speeds, 2 mesh points per variable, coarse final resolution.
-const SMALL_SWEEP: &[&str] = &[
-    "run",
-    "cruise-speed-sweep",
-    "--set",
-    "speeds=4:12:4",
-    "--set",
-    "mesh.points_per_variable=2",
-    "--set",
-    "resolution.elements=16",
-    "--set",
-    "resolution.timesteps=100",
-];
 
 fn args_with(extra: &[&str]) -> Vec<String> {
     SMALL_SWEEP

@@ -3,12 +3,14 @@
 //! each file read back as written — VTK's own readers (ParaView's), PyVista,
 //! meshio and pandas (required under `.ci/run`; see `tests/readers`).
 
+mod cli_support;
 mod readers;
 mod tui_support;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use cli_support::stdout_ok;
 use tui_support::{Home, WINGBEATS};
 
 fn wingbeat(home: &Path, args: &[&str]) -> Output {
@@ -17,16 +19,6 @@ fn wingbeat(home: &Path, args: &[&str]) -> Output {
         .env("WINGBEAT_HOME", home)
         .output()
         .expect("run wingbeat")
-}
-
-fn ok(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "exit {:?}: {}",
-        out.status.code(),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).trim().to_string()
 }
 
 /// Control points, releases per beat, beats: 2 × 4 × 5 × 2 = 80 markers.
@@ -58,7 +50,7 @@ fn wake_home() -> (Home, PathBuf) {
         args.extend(["--set", s]);
     }
     let out = wingbeat(h.dir.path(), &args);
-    let doc: serde_json::Value = serde_json::from_str(&ok(&out)).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&stdout_ok(&out)).unwrap();
     let id = doc["session"].as_str().unwrap().to_string();
     let dir = h.session_dir(&id);
     (h, dir)
@@ -72,7 +64,7 @@ fn export(h: &Home, session: &Path, what: &str, format: &str) -> PathBuf {
         h.dir.path(),
         &["export", s, "--what", what, "--format", format],
     );
-    PathBuf::from(ok(&out))
+    PathBuf::from(stdout_ok(&out))
 }
 
 /// `wingbeat export SESSION --what WHAT --format FORMAT --out OUT`.
@@ -162,7 +154,7 @@ for f in sys.argv[1:]:
 fn the_wake_series_plays_in_pyvista_and_every_piece_opens_in_vtk_and_meshio() {
     let (h, s) = wake_home();
     let pvd = export(&h, &s, "wake-series", "vtp");
-    let pvd_u = PathBuf::from(ok(&export_to(
+    let pvd_u = PathBuf::from(stdout_ok(&export_to(
         &h,
         &s,
         "wake-series",

@@ -82,7 +82,10 @@ fn build_code(e: &BuildError) -> i32 {
 
 fn export_code(e: &ExportError) -> i32 {
     match e {
-        ExportError::Csv(_) | ExportError::Json(_) | ExportError::StoredHistories(_) => FAILURE,
+        ExportError::Csv(_)
+        | ExportError::Json(_)
+        | ExportError::StoredHistories(_)
+        | ExportError::Draw(_) => FAILURE,
         ExportError::Unsupported(_)
         | ExportError::Instants { .. }
         | ExportError::NoSolution
@@ -91,6 +94,7 @@ fn export_code(e: &ExportError) -> i32 {
         | ExportError::WakeCaseNumber(_)
         | ExportError::NoWakeCase { .. }
         | ExportError::Format { .. }
+        | ExportError::Figure { .. }
         | ExportError::NoWakeSeries { .. }
         | ExportError::CollectionPath { .. }
         | ExportError::NoSuchTable { .. } => BAD_INPUT,

@@ -92,15 +92,7 @@ fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliR
 
 /// Run `wingbeat export`: write the file and print its path on stdout.
 pub fn run(args: &ExportArgs) -> CliResult {
-    let root = session::sessions_root()?;
-    let s = Session::open(&root, &args.session).map_err(CliError::NamedSession)?;
-    let results: StudyResults = s.read_result(names::RESULTS).map_err(|_| {
-        CliError::BadInput(format!(
-            "session {} has no results yet (status: see `wingbeat show {}`)",
-            s.id(),
-            s.id()
-        ))
-    })?;
+    let (s, results) = open(&args.session)?;
     if args.what == What::Tables {
         return export_tables(&s, &results, args);
     }
@@ -122,8 +114,28 @@ pub fn run(args: &ExportArgs) -> CliResult {
             },
         },
     )?;
-    let path = match &args.out {
-        Some(p) => p.clone(),
+    write(&s, &rendered, args.out.as_deref())
+}
+
+/// The session `name` (path, id or unique prefix) and its results.
+pub(super) fn open(name: &str) -> Result<(Session, StudyResults), CliError> {
+    let root = session::sessions_root()?;
+    let s = Session::open(&root, name).map_err(CliError::NamedSession)?;
+    let results: StudyResults = s.read_result(names::RESULTS).map_err(|_| {
+        CliError::BadInput(format!(
+            "session {} has no results yet (status: see `wingbeat show {}`)",
+            s.id(),
+            s.id()
+        ))
+    })?;
+    Ok((s, results))
+}
+
+/// Writes an export to `out` (default `exports/NAME.EXT` in the session),
+/// every piece and the sidecar, and prints its path on stdout.
+pub(super) fn write(s: &Session, rendered: &export::Rendered, out: Option<&Path>) -> CliResult {
+    let path = match out {
+        Some(p) => p.to_path_buf(),
         None => s.path().join(names::EXPORTS_DIR).join(rendered.file_name()),
     };
     for (file, bytes) in rendered.files(&path)? {

@@ -10,6 +10,7 @@ pub mod eval;
 pub mod export;
 pub mod merge;
 pub mod output;
+pub mod plot;
 pub mod presets;
 pub mod progress;
 pub mod record;
@@ -69,6 +70,9 @@ pub enum Command {
     },
     /// Export solutions or a solution's time histories from a session.
     Export(export::ExportArgs),
+    /// Draw a figure of a session (power curve, kinematics, envelopes,
+    /// histories, wingbeat, wake) as SVG.
+    Plot(plot::PlotArgs),
     /// Measure the speed of the model on this machine.
     Bench(bench::BenchArgs),
     /// Open the terminal workbench (the default without a subcommand).
@@ -99,6 +103,7 @@ pub fn main() -> Start {
         Some(Command::Sessions { json }) => show::sessions(*json),
         Some(Command::Show { session, json }) => show::show(session, *json),
         Some(Command::Export(args)) => export::run(args),
+        Some(Command::Plot(args)) => plot::run(args),
         Some(Command::Bench(args)) => bench::run(args),
     };
     Start::Exit(exit_code(result))

@@ -30,10 +30,16 @@
 //! | [`vtk`] | legacy VTK building blocks |
 //! | [`vtk_xml`] | VTK XML files and collections |
 //! | [`number`] | numbers in CSV cells |
+//! | [`plot`] | `wingbeat plot`: a figure of a session as an SVG file |
+//! | [`figure`] | the figures as data (panels, series, axis labels) |
+//! | [`figure_svg`] | a figure drawn as SVG (`plotters`) |
 
 pub mod document;
+pub mod figure;
+pub mod figure_svg;
 pub mod history;
 pub mod number;
+pub mod plot;
 pub mod request;
 pub mod solutions;
 pub mod tables;
@@ -63,6 +69,17 @@ pub enum ExportError {
     /// The format does not apply to what is exported.
     #[error("{0}")]
     Unsupported(&'static str),
+    /// A figure cannot be drawn from this session.
+    #[error("wingbeat plot --what {figure}: {reason}")]
+    Figure {
+        /// The figure.
+        figure: &'static str,
+        /// Why not.
+        reason: String,
+    },
+    /// Drawing a figure failed.
+    #[error("cannot draw the figure: {0}")]
+    Draw(String),
     /// `--format` is not one `--what` is written in.
     #[error("--format {format} does not apply to --what {what} (allowed: {allowed})")]
     Format {

@@ -102,6 +102,36 @@ pub fn group_label(g: &Group) -> String {
     parts.join(" ")
 }
 
+/// The power curve of a group of fixed-speed points and its two
+/// characteristic speeds (thesis Fig 3, Fig 36).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CharacteristicSpeeds {
+    /// `(V, P)` of each point's global minimum (m/s, W).
+    pub power: Vec<(f64, f64)>,
+    /// `(V_mp, P_min)`: the interpolated minimum of the power.
+    pub vmp: Option<(f64, f64)>,
+    /// `(V_mc, (P/V)_min)`: the interpolated minimum of the cost of transport.
+    pub vmc: Option<(f64, f64)>,
+}
+
+/// The power curve, V_mp and V_mc of a group's points.
+pub fn characteristic_speeds(points: &[&PointResult]) -> CharacteristicSpeeds {
+    let power: Vec<(f64, f64)> = points
+        .iter()
+        .filter_map(|p| Some((p.condition.speed_ms?, p.global.as_ref()?.power_w)))
+        .collect();
+    let cot: Vec<(f64, f64)> = power
+        .iter()
+        .filter(|(v, _)| *v > 0.0)
+        .map(|(v, p)| (*v, p / v))
+        .collect();
+    CharacteristicSpeeds {
+        vmp: interpolated_minimum(&power),
+        vmc: interpolated_minimum(&cot),
+        power,
+    }
+}
+
 /// Power curve and V_mp, V_mc of a group of fixed-speed points.
 fn speed_curve(points: &[&PointResult]) -> Value {
     let curve: Vec<Value> = points
@@ -121,17 +151,7 @@ fn speed_curve(points: &[&PointResult]) -> Value {
             })
         })
         .collect();
-    let power: Vec<(f64, f64)> = points
-        .iter()
-        .filter_map(|p| Some((p.condition.speed_ms?, p.global.as_ref()?.power_w)))
-        .collect();
-    let cot: Vec<(f64, f64)> = power
-        .iter()
-        .filter(|(v, _)| *v > 0.0)
-        .map(|(v, p)| (*v, p / v))
-        .collect();
-    let vmp = interpolated_minimum(&power);
-    let vmc = interpolated_minimum(&cot);
+    let CharacteristicSpeeds { vmp, vmc, .. } = characteristic_speeds(points);
     json!({
         "kind": "speed-sweep",
         "power_curve": curve,

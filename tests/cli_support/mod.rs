@@ -5,6 +5,21 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// A small sweep: 3 speeds (4, 8, 12 m/s), 2 mesh points per variable,
+/// coarse final resolution (about a second).
+pub const SMALL_SWEEP: &[&str] = &[
+    "run",
+    "cruise-speed-sweep",
+    "--set",
+    "speeds=4:12:4",
+    "--set",
+    "mesh.points_per_variable=2",
+    "--set",
+    "resolution.elements=16",
+    "--set",
+    "resolution.timesteps=100",
+];
+
 /// A fresh `$WINGBEAT_HOME` for the test `name`.
 pub fn home(suite: &str, name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("wingbeat-{suite}-{}-{name}", std::process::id()));
@@ -20,6 +35,17 @@ pub fn wingbeat<S: AsRef<std::ffi::OsStr>>(home: &Path, args: &[S]) -> Output {
         .env("WINGBEAT_HOME", home)
         .output()
         .expect("run wingbeat")
+}
+
+/// Stdout of a run that must have succeeded, trimmed.
+pub fn stdout_ok(out: &Output) -> String {
+    assert!(
+        out.status.success(),
+        "exit {:?}: {}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).trim().to_string()
 }
 
 /// The one JSON document on stdout of a successful run.
