@@ -397,3 +397,42 @@ fn a_wake_without_a_series_and_a_wrong_format_say_so() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("give a path ending in .vtm"), "{err}");
 }
+
+/// The wake's JSON exports and a collection's sidecar validate against
+/// `wingbeat schema` (`jsonschema`, required under `.ci/run`).
+#[test]
+fn wake_json_exports_and_a_collections_sidecar_match_their_schemas() {
+    let (h, s) = wake_home();
+    let dir = h.dir.path();
+    let wake = export(&h, &s, "wake", "json");
+    let series = export(&h, &s, "wake-series", "json");
+    let pvd = export(&h, &s, "wake-series", "vtp");
+    let sidecar = pvd.with_file_name("wake-series-0.pvd.meta.json");
+    let mut files = Vec::new();
+    for (name, doc) in [
+        ("export-wake", &wake),
+        ("export-wake-series", &series),
+        ("export-sidecar", &sidecar),
+    ] {
+        let schema = dir.join(format!("{name}.schema.json"));
+        std::fs::write(&schema, stdout_ok(&wingbeat(dir, &["schema", name]))).unwrap();
+        files.push(schema);
+        files.push(doc.clone());
+    }
+    let doc: serde_json::Value = serde_json::from_slice(&std::fs::read(&series).unwrap()).unwrap();
+    assert_eq!(doc["schema_version"], 1);
+    assert_eq!(doc["info"]["what"], "wake-series");
+    assert_eq!(
+        doc["frames"].as_array().unwrap().len(),
+        RELEASES * BEATS + 1
+    );
+    if readers::python_reader("jsonschema") {
+        let refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+        let lines = readers::run_python("jsonschema", readers::VALIDATE_SCHEMAS, &refs);
+        assert_eq!(
+            lines.iter().filter(|l| l.starts_with("ok ")).count(),
+            3,
+            "{lines:#?}"
+        );
+    }
+}

@@ -46,3 +46,23 @@ pub fn run_python(what: &str, script: &str, files: &[&Path]) -> Vec<String> {
     );
     stdout.lines().map(str::to_string).collect()
 }
+
+/// Validates each `SCHEMA DOCUMENT` pair of file arguments with
+/// `jsonschema`: prints `ok DOCUMENT` or `bad DOCUMENT` with the errors,
+/// and exits 1 when any document is invalid.
+pub const VALIDATE_SCHEMAS: &str = r#"
+import json, sys
+from jsonschema import validators
+args = sys.argv[1:]
+bad = 0
+for schema_path, doc_path in zip(args[0::2], args[1::2]):
+    schema = json.load(open(schema_path))
+    cls = validators.validator_for(schema)
+    cls.check_schema(schema)
+    errors = list(cls(schema).iter_errors(json.load(open(doc_path))))
+    for e in errors[:5]:
+        print("error", doc_path, "/".join(map(str, e.absolute_path)), e.message[:300])
+    bad += len(errors)
+    print("ok" if not errors else "bad", doc_path)
+sys.exit(1 if bad else 0)
+"#;
