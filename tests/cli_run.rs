@@ -286,7 +286,7 @@ fn wake_glide_runs_and_exports_markers_and_fields() {
         ("wake", "vtk", "# vtk DataFile Version"),
         ("wake", "csv", "wing,filament,release_index"),
         ("field", "csv", "x_m"),
-        ("field", "vtk", "STRUCTURED_POINTS"),
+        ("field", "vtk", "DATASET UNSTRUCTURED_GRID"),
     ] {
         let out = wingbeat(
             &h,

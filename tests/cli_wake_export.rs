@@ -10,7 +10,7 @@ mod tui_support;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use cli_support::stdout_ok;
+use cli_support::{json, stdout_ok, SMALL_SWEEP};
 use tui_support::{Home, WINGBEATS};
 
 fn wingbeat(home: &Path, args: &[&str]) -> Output {
@@ -434,5 +434,60 @@ fn wake_json_exports_and_a_collections_sidecar_match_their_schemas() {
             3,
             "{lines:#?}"
         );
+    }
+}
+
+/// `examples/plot_results.py` on the exports of a real sweep and this wake:
+/// pandas, matplotlib and meshio (required under `.ci/run`) redraw the power
+/// curve and one field plane.
+#[test]
+fn the_python_example_redraws_the_power_curve_and_a_wake_plane() {
+    let (h, s) = wake_home();
+    let dir = h.dir.path();
+    let mut args = SMALL_SWEEP.to_vec();
+    args.push("--json");
+    let sweep = json(&wingbeat(dir, &args))["session"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let tables = dir.join("sweep");
+    let t = tables.to_str().unwrap();
+    let a = [
+        "export",
+        &sweep,
+        "--what",
+        "tables",
+        "--table",
+        "global-minima",
+        "--out",
+        t,
+    ];
+    stdout_ok(&wingbeat(dir, &a));
+    let vtu = export(&h, &s, "field", "vtu");
+    let out = dir.join("figures");
+    for module in ["pandas", "matplotlib", "meshio"] {
+        if !readers::python_reader(module) {
+            return;
+        }
+    }
+    let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/plot_results.py");
+    let run = std::process::Command::new("python3")
+        .arg(&example)
+        .args([tables.join("global-minima.csv"), vtu, out.clone()])
+        .output()
+        .unwrap();
+    let printed = stdout_ok(&run);
+    let lines: Vec<&str> = printed.lines().collect();
+    assert!(
+        lines[0].starts_with("power curve: 3 speeds, lowest P = "),
+        "{printed}"
+    );
+    assert!(
+        lines[1].starts_with("wake plane 0: x = -0.5 m, phase 0.25, 1681 nodes, max |ω_x| = "),
+        "{printed}"
+    );
+    for png in ["power-curve.png", "wake-plane.png"] {
+        let bytes = std::fs::read(out.join(png)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{png}");
     }
 }

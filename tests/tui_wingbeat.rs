@@ -158,3 +158,31 @@ fn export_dialog_writes_postures_as_vtk() {
         .starts_with("# vtk DataFile Version 3.0\nwingbeat postures of 1.1 (body axes, metres)\n"));
     assert!(text.contains("DATASET POLYDATA\n") && text.contains("\nLINES 8 "));
 }
+
+#[test]
+fn export_dialog_draws_the_wingbeat_figure_as_svg() {
+    let (home, mut app) = wingbeat_of(1);
+    press(&mut app, KeyCode::Char('e'));
+    for _ in 0..9 {
+        press(&mut app, KeyCode::Right); // solutions → … → paths → power-curve → … → wingbeat
+    }
+    press(&mut app, KeyCode::Enter);
+    let file = home
+        .session_dir(WINGBEATS)
+        .join("exports/plot-wingbeat-1.1.svg");
+    let text = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{e}: {:?}", app.message));
+    assert!(text.contains("<svg") && text.trim_end().ends_with("</svg>"));
+    for label in [
+        "side view",
+        "top view",
+        "front view",
+        "tip path",
+        "wrist path",
+    ] {
+        assert!(text.contains(label), "{label}");
+    }
+    let meta = file.with_file_name("plot-wingbeat-1.1.svg.meta.json");
+    assert!(std::fs::read_to_string(meta)
+        .unwrap()
+        .contains("\"what\": \"plot wingbeat\""));
+}

@@ -1,7 +1,10 @@
 //! The export dialog (`e`): what (solutions, kinematics, forces, postures,
-//! paths), format (CSV, JSON, VTK for postures and paths) and path (default
-//! `exports/` in the session directory). The bytes come from
-//! [`crate::export::render`], the code path of `wingbeat export`, and are
+//! paths, and the figures power-curve, speed-kinematics, envelopes,
+//! histories, wingbeat), format (CSV, JSON; VTK, VTP, VTU for postures and
+//! paths; SVG for a figure) and path (default `exports/` in the session
+//! directory). The bytes come from [`crate::export::render`] and
+//! [`crate::export::plot::render`], the code paths of `wingbeat export` and
+//! `wingbeat plot`, and are
 //! written with [`session::write_atomic`], a CSV or VTK file with its
 //! sidecar `FILE.meta.json` as `wingbeat export` writes it. Kinematics and forces are the
 //! time histories the run stored in the session (`histories-ID.json`);
@@ -15,9 +18,10 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Wrap};
 use ratatui::Frame;
 
+use crate::export::figure::Plot;
 use crate::export::history::HistoryTable;
 use crate::export::request::default_name;
-use crate::export::{self, Format, PictureOptions, What};
+use crate::export::{self, plot, Format, PictureOptions, What};
 use crate::session::{self, names, Session};
 use crate::study::results::StudyResults;
 use crate::tui::fmt::truncate;
@@ -25,15 +29,45 @@ use crate::tui::keys::Action;
 use crate::tui::overlay::{MessageKind, Reply};
 use crate::tui::theme::Theme;
 
-const WHATS: [What; 5] = [
-    What::Solutions,
-    What::Kinematics,
-    What::Forces,
-    What::Postures,
-    What::Paths,
+/// What the dialog writes: an export, or a figure (SVG, as `wingbeat plot`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Item {
+    /// `wingbeat export --what WHAT`.
+    Export(What),
+    /// `wingbeat plot --what PLOT`.
+    Figure(Plot),
+}
+
+impl Item {
+    /// The name shown (and in file names).
+    pub fn name(self) -> &'static str {
+        match self {
+            Item::Export(w) => w.name(),
+            Item::Figure(p) => p.name(),
+        }
+    }
+}
+
+const WHATS: [Item; 10] = [
+    Item::Export(What::Solutions),
+    Item::Export(What::Kinematics),
+    Item::Export(What::Forces),
+    Item::Export(What::Postures),
+    Item::Export(What::Paths),
+    Item::Figure(Plot::PowerCurve),
+    Item::Figure(Plot::SpeedKinematics),
+    Item::Figure(Plot::Envelopes),
+    Item::Figure(Plot::Histories),
+    Item::Figure(Plot::Wingbeat),
 ];
-const FORMATS: [Format; 3] = [Format::Csv, Format::Json, Format::Vtk];
-const FORMAT_NAMES: [&str; 3] = ["CSV", "JSON", "VTK"];
+const FORMATS: [Format; 5] = [
+    Format::Csv,
+    Format::Json,
+    Format::Vtk,
+    Format::Vtp,
+    Format::Vtu,
+];
+const FORMAT_NAMES: [&str; 5] = ["CSV", "JSON", "VTK", "VTP", "VTU"];
 
 /// Fields of the dialog.
 pub const FIELDS: usize = 4;
@@ -83,9 +117,18 @@ impl ExportDialog {
         d
     }
 
-    /// What is exported.
-    pub fn what(&self) -> What {
+    /// What is written.
+    pub fn item(&self) -> Item {
         WHATS[self.what]
+    }
+
+    /// Whether the item takes a solution id (every one but the solutions
+    /// table and the figures of a whole sweep).
+    fn needs_solution(&self) -> bool {
+        match self.item() {
+            Item::Export(w) => w != What::Solutions,
+            Item::Figure(p) => p.of_solution(),
+        }
     }
 
     /// The file format.
@@ -95,10 +138,19 @@ impl ExportDialog {
 
     /// The default file name, as `wingbeat export` names it.
     pub fn default_path(&self) -> PathBuf {
-        let name = default_name(self.what(), self.solution.trim());
-        self.session_dir
-            .join(names::EXPORTS_DIR)
-            .join(format!("{name}.{}", self.format().extension()))
+        let solution = self.solution.trim();
+        let file = match self.item() {
+            Item::Export(w) => format!(
+                "{}.{}",
+                default_name(w, solution),
+                self.format().file_extension(w)
+            ),
+            Item::Figure(p) if p.of_solution() => {
+                format!("plot-{}-{solution}.{}", p.name(), plot::EXTENSION)
+            }
+            Item::Figure(p) => format!("plot-{}.{}", p.name(), plot::EXTENSION),
+        };
+        self.session_dir.join(names::EXPORTS_DIR).join(file)
     }
 
     fn update_path(&mut self) {
@@ -203,10 +255,9 @@ impl ExportDialog {
                 s.id()
             )
         })?;
-        let solution = match self.what() {
-            What::Solutions => None,
-            _ if self.solution.trim().is_empty() => None,
-            _ => Some(self.solution.trim()),
+        let solution = match self.solution.trim() {
+            id if self.needs_solution() && !id.is_empty() => Some(id),
+            _ => None,
         };
         let histories = |id: &str| HistoryTable::load(&s, id);
         let source = export::Source {
@@ -214,13 +265,19 @@ impl ExportDialog {
             results: &results,
             histories: &histories,
         };
-        let request = export::Request {
-            what: self.what(),
-            format: self.format(),
-            solution,
-            pictures: PictureOptions::default(),
-        };
-        let rendered = export::render(&source, &request).map_err(|e| e.to_string())?;
+        let rendered = match self.item() {
+            Item::Export(what) => export::render(
+                &source,
+                &export::Request {
+                    what,
+                    format: self.format(),
+                    solution,
+                    pictures: PictureOptions::default(),
+                },
+            ),
+            Item::Figure(p) => plot::render(&source, p, solution),
+        }
+        .map_err(|e| e.to_string())?;
         let path = PathBuf::from(self.path.trim());
         if path.as_os_str().is_empty() {
             return Err("the path is empty (Ctrl-U restores the default)".into());
@@ -286,10 +343,15 @@ impl ExportDialog {
             let shown = tail(v, vw.saturating_sub(1));
             vec![Span::raw(format!("{shown}{cursor}"))]
         };
-        let needs_solution = self.what() != What::Solutions;
+        let needs_solution = self.needs_solution();
+        let (names, selected) = window(&WHATS.map(Item::name), self.what, vw);
+        let format = match self.item() {
+            Item::Export(_) => choice(1, &FORMAT_NAMES, self.format),
+            Item::Figure(_) => choice(1, &["SVG"], 0),
+        };
         let mut lines = vec![
-            row(0, "what", choice(0, &WHATS.map(What::name), self.what)),
-            row(1, "format", choice(1, &FORMAT_NAMES, self.format)),
+            row(0, "what", choice(0, &names, selected)),
+            row(1, "format", format),
             row(
                 2,
                 "solution",
@@ -324,6 +386,40 @@ fn default_solution(dir: &Path) -> Option<String> {
     let s = Session::open_path(dir).ok()?;
     let results: StudyResults = s.read_result(names::RESULTS).ok()?;
     crate::study::replay::default_solution(&results)
+}
+
+/// The choices that fit in `width` columns (each drawn ` NAME `), a
+/// window around `selected` with `…` for those left out; and the selected
+/// one's index in it.
+fn window<'a>(names: &[&'a str], selected: usize, width: usize) -> (Vec<&'a str>, usize) {
+    let cost = |n: &str| n.chars().count() + 2;
+    let (mut start, mut end) = (selected, selected + 1);
+    let mut used = cost(names[selected]) + 2 * cost("…");
+    while start > 0 || end < names.len() {
+        let grew = if end < names.len() && used + cost(names[end]) <= width {
+            used += cost(names[end]);
+            end += 1;
+            true
+        } else if start > 0 && used + cost(names[start - 1]) <= width {
+            used += cost(names[start - 1]);
+            start -= 1;
+            true
+        } else {
+            false
+        };
+        if !grew {
+            break;
+        }
+    }
+    let mut shown = Vec::new();
+    if start > 0 {
+        shown.push("…");
+    }
+    shown.extend(&names[start..end]);
+    if end < names.len() {
+        shown.push("…");
+    }
+    (shown, selected - start + usize::from(start > 0))
 }
 
 /// The last `n` characters of `s` (paths are most telling at their end).
