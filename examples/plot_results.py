@@ -42,11 +42,13 @@ def power_curve(csv_path: Path, out: Path) -> str:
 
 def wake_plane(vtu_path: Path, out: Path, plane: int = 0) -> str:
     mesh = meshio.read(vtu_path)
-    data = mesh.point_data
-    phase = np.min(data["phase"][data["plane"] == plane])
-    pick = (data["plane"] == plane) & (data["phase"] == phase)
+    # Scalars per node, flat (meshio may give them as n × 1 columns).
+    planes = np.ravel(mesh.point_data["plane"])
+    phases = np.ravel(mesh.point_data["phase"])
+    phase = np.min(phases[planes == plane])
+    pick = (planes == plane) & (phases == phase)
     y, z = mesh.points[pick, 1], mesh.points[pick, 2]
-    omega = data["vorticity_x_per_s"][pick]
+    omega = np.ravel(mesh.point_data["vorticity_x_per_s"])[pick]
     fig, ax = plt.subplots(figsize=(3.5, 3.0), dpi=150)
     limit = float(np.max(np.abs(omega))) or 1.0
     shown = ax.tricontourf(y, z, omega, levels=21, cmap="RdBu_r", vmin=-limit, vmax=limit)
