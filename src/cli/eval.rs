@@ -6,7 +6,7 @@ use serde::Serialize;
 use std::path::PathBuf;
 
 use super::error::{CliError, CliResult};
-use super::output::{fixed, print_document, write_file_atomic};
+use super::output::{check_user_output, compact, fixed, print_document, write_user_output};
 use crate::export::history::{self, Layout};
 use crate::model::geometry::{PathFrame, WingGeometry};
 use crate::model::named::UnknownName;
@@ -68,17 +68,53 @@ pub struct EvalArgs {
     /// Print one JSON document instead of the table.
     #[arg(long)]
     pub json: bool,
-    /// Write the time histories (per time point, and α, c_l per element) to this CSV file.
-    #[arg(long, value_name = "FILE.csv")]
+    /// Write the time histories (per time point, and α, c_l per element) to this CSV file (`-`: standard output).
+    #[arg(long, value_name = "FILE.csv", value_hint = clap::ValueHint::FilePath)]
     pub history: Option<PathBuf>,
     /// Layout of `--history`: `wide` (one row per time point, α and c_l of
     /// element JJ at span R in columns `alpha_deg_eJJ_rR.RRRRm`) or `long`
     /// (one row per time point and element: `element`, `span_m`, `alpha_deg`, `cl`).
     #[arg(long, value_enum, default_value = "wide", requires = "history")]
     pub layout: Layout,
-    /// Write the wingtip and wrist paths over one beat (body axes, N_t instants) to this CSV file.
-    #[arg(long, value_name = "FILE.csv")]
+    /// Write the wingtip and wrist paths over one beat (body axes, N_t instants) to this CSV file (`-`: standard output).
+    #[arg(long, value_name = "FILE.csv", value_hint = clap::ValueHint::FilePath)]
     pub paths: Option<PathBuf>,
+    /// Overwrite an existing regular file given to --history or --paths.
+    #[arg(long)]
+    pub force: bool,
+}
+
+impl EvalArgs {
+    /// The outputs to standard output (`-`) among --history and --paths.
+    fn to_stdout(&self) -> usize {
+        [&self.history, &self.paths]
+            .into_iter()
+            .filter(|p| p.as_deref().is_some_and(|p| p.as_os_str() == "-"))
+            .count()
+    }
+
+    /// Standard output carries one document: at most one of --history -
+    /// and --paths -, and then not --json (the table goes to stderr).
+    fn check_outputs(&self) -> CliResult {
+        match self.to_stdout() {
+            0 => {}
+            1 if !self.json => {}
+            1 => return Err(CliError::BadInput(
+                "--json and an output to standard output (`-`) cannot share it; give one a file"
+                    .into(),
+            )),
+            _ => {
+                return Err(CliError::BadInput(
+                    "--history - and --paths - cannot both go to standard output; give one a file"
+                        .into(),
+                ))
+            }
+        }
+        for path in [&self.history, &self.paths].into_iter().flatten() {
+            check_user_output(path, self.force)?;
+        }
+        Ok(())
+    }
 }
 
 /// The command-line flag for a model input name, for error messages.
@@ -110,6 +146,7 @@ fn bad_flag(err: RangeError) -> CliError {
 
 /// Run `wingbeat eval`.
 pub fn run(args: &EvalArgs) -> CliResult {
+    args.check_outputs()?;
     let started = now_rfc3339();
     let bird_record = preset::bird::record(&args.bird, &[])?;
     let bird = bird_record.bird();
@@ -157,8 +194,8 @@ pub fn run(args: &EvalArgs) -> CliResult {
             Layout::Long => history::to_csv_long(histories),
         }
         .map_err(|e| CliError::Failure(e.to_string()))?;
-        write_file_atomic(path, &csv)?;
-        eprintln!("wrote time histories to {}", path.display());
+        write_user_output(path, &csv, args.force)?;
+        wrote("time histories", path);
     }
     if let Some(path) = &args.paths {
         let geometry = WingGeometry::new(&bird, resolution)
@@ -166,8 +203,8 @@ pub fn run(args: &EvalArgs) -> CliResult {
         let samples = geometry.paths(&kinematics, resolution.timesteps, PathFrame::Body);
         let csv = crate::export::wingbeat::paths_csv(&samples)
             .map_err(|e| CliError::Failure(e.to_string()))?;
-        write_file_atomic(path, &csv)?;
-        eprintln!("wrote tip and wrist paths to {}", path.display());
+        write_user_output(path, &csv, args.force)?;
+        wrote("tip and wrist paths", path);
     }
     if args.json {
         let record = eval_record(
@@ -190,9 +227,19 @@ pub fn run(args: &EvalArgs) -> CliResult {
             evaluation: eval,
             provenance: record,
         })
-    } else {
-        print!("{}", table(args, &bird.name, variant, &eval));
+    } else if args.to_stdout() > 0 {
+        // Standard output carries the CSV: the table goes to stderr.
+        super::output::note(table(args, &bird.name, variant, &eval).trim_end());
         Ok(())
+    } else {
+        super::output::print_text(&table(args, &bird.name, variant, &eval))
+    }
+}
+
+/// Says on stderr which file got `what` (nothing for standard output).
+fn wrote(what: &str, path: &std::path::Path) {
+    if path.as_os_str() != "-" {
+        note!("wrote {what} to {}", path.display());
     }
 }
 
@@ -264,15 +311,15 @@ fn table(args: &EvalArgs, bird: &str, variant: Variant, e: &Evaluation) -> Strin
         ),
         format!(
             "  V = {} m/s  f = {} Hz  Φ = {}°  Θ = {}°  γ = {}°  E = {}  T_d = {}  a = {} m/s²  β = {}°",
-            args.speed,
-            args.frequency,
-            args.elevation,
-            args.pronation,
-            args.stroke_plane,
-            args.extension,
-            args.downstroke_ratio,
-            args.acceleration,
-            args.descent
+            compact(args.speed),
+            compact(args.frequency),
+            compact(args.elevation),
+            compact(args.pronation),
+            compact(args.stroke_plane),
+            compact(args.extension),
+            compact(args.downstroke_ratio),
+            compact(args.acceleration),
+            compact(args.descent)
         ),
         String::new(),
     ];
@@ -294,7 +341,11 @@ fn balance_lines(e: &Evaluation) -> [String; 3] {
             label,
             fixed(model, 4),
             fixed(required, 4),
-            format!("{residual:+.4}"),
+            if residual.abs() >= 1e9 {
+                format!("{residual:+.4e}")
+            } else {
+                format!("{residual:+.4}")
+            },
         )
     };
     [

@@ -7,7 +7,7 @@ use clap::Args;
 use std::path::{Path, PathBuf};
 
 use super::error::{CliError, CliResult};
-use super::output::write_file_atomic;
+use super::output::{check_user_output, report_written, write_user_output};
 use crate::export::document::{sidecar_bytes, sidecar_path, ExportInfo};
 use crate::export::{self, tables, Format, FrameChoice, PictureOptions, What};
 use crate::job::histories::stored_or_replayed;
@@ -29,12 +29,16 @@ pub struct ExportArgs {
     /// vtk (legacy), vtp, vtu, vts (VTK XML; see docs/formats.md#exports).
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
-    /// Output file (default: `exports/WHAT[-ID].EXT` in the session directory;
-    /// for `--what tables --format csv`, a directory for one file per table;
-    /// a `.pvd` or `.vtm` collection puts its pieces in the directory of its
-    /// name beside it).
-    #[arg(long)]
+    /// Output file, `-` for standard output (default: `exports/WHAT[-ID].EXT`
+    /// in the session directory; for `--what tables --format csv`, a
+    /// directory for one file per table; a `.pvd` or `.vtm` collection puts
+    /// its pieces in the directory of its name beside it). An existing file
+    /// needs --force.
+    #[arg(long, value_hint = clap::ValueHint::AnyPath)]
     pub out: Option<PathBuf>,
+    /// Overwrite existing regular files given by --out.
+    #[arg(long)]
+    pub force: bool,
     /// With `--what tables`: only this table (see `wingbeat show SESSION --json`).
     #[arg(long)]
     pub table: Option<String>,
@@ -53,8 +57,83 @@ fn create_dir(dir: &Path) -> CliResult {
         .map_err(|e| CliError::Failure(format!("cannot create {}: {e}", dir.display())))
 }
 
-/// Writes the study's tables: one CSV file each (into a directory, each
-/// with its sidecar), or one JSON file.
+/// Where an export goes: the path the user gave (`-` for standard output,
+/// an existing file only with `--force`), or wingbeat's own default in the
+/// session's `exports/` (replaced atomically, like every session file).
+enum Destination {
+    /// `--out PATH`.
+    Given(PathBuf),
+    /// `SESSION/exports/NAME`.
+    Default(PathBuf),
+}
+
+impl Destination {
+    /// Writes the export, then (unless it went to standard output) its
+    /// sidecar `PATH.meta.json` carrying `sidecar`'s info
+    /// (docs/formats.md), then reports the export's path.
+    fn write(&self, bytes: &[u8], sidecar: Option<&ExportInfo>, force: bool) -> CliResult {
+        match self {
+            Destination::Given(path) => {
+                write_user_output(path, bytes, force)?;
+                if let Some(info) = sidecar.filter(|_| path.as_os_str() != "-") {
+                    let meta = sidecar_bytes(info, path)?;
+                    write_user_output(&sidecar_path(path), &meta, force)?;
+                }
+                report_written(path)
+            }
+            Destination::Default(path) => {
+                if let Some(dir) = path.parent() {
+                    create_dir(dir)?;
+                }
+                session::write_atomic(path, bytes)?;
+                if let Some(info) = sidecar {
+                    session::write_atomic(&sidecar_path(path), &sidecar_bytes(info, path)?)?;
+                }
+                outln!("{}", path.display())
+            }
+        }
+    }
+}
+
+impl Destination {
+    /// Writes every file of `rendered` ([`export::Rendered::files`]: a
+    /// collection's pieces, its index, the sidecar), then reports the
+    /// export's path. Standard output takes a one-file export only, without
+    /// its sidecar.
+    fn write_rendered(&self, rendered: &export::Rendered, force: bool) -> CliResult {
+        match self {
+            Destination::Given(path) if path.as_os_str() == "-" => match rendered.bytes() {
+                Some(bytes) => write_user_output(path, bytes, force),
+                None => Err(CliError::BadInput(format!(
+                    "--out -: a .{} collection is several files; give --out PATH.{}",
+                    rendered.extension, rendered.extension
+                ))),
+            },
+            Destination::Given(path) => {
+                for (file, bytes) in rendered.files(path)? {
+                    if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
+                        create_dir(dir)?;
+                    }
+                    write_user_output(&file, &bytes, force)?;
+                }
+                report_written(path)
+            }
+            Destination::Default(path) => {
+                for (file, bytes) in rendered.files(path)? {
+                    if let Some(dir) = file.parent() {
+                        create_dir(dir)?;
+                    }
+                    session::write_atomic(&file, &bytes)?;
+                }
+                outln!("{}", path.display())
+            }
+        }
+    }
+}
+
+/// Writes the study's tables: one CSV file each with its sidecar (into a
+/// directory; one table to standard output with `--out -`), or one JSON
+/// file.
 fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliResult {
     export::request::check_format(What::Tables, args.format)?;
     let tables = tables::select(results, args.table.as_deref())?;
@@ -62,37 +141,53 @@ fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliR
     let info = ExportInfo::new(s, results, What::Tables, args.format, None);
     match args.format {
         Format::Json => {
-            let path = args
-                .out
-                .clone()
-                .unwrap_or_else(|| default_dir.join("tables.json"));
-            if let Some(dir) = path.parent() {
-                create_dir(dir)?;
-            }
-            write_file_atomic(&path, &tables::tables_json(&tables, &info)?)?;
-            println!("{}", path.display());
+            let to = match &args.out {
+                Some(p) => Destination::Given(p.clone()),
+                None => Destination::Default(default_dir.join("tables.json")),
+            };
+            to.write(&tables::tables_json(&tables, &info)?, None, args.force)
         }
-        _ => {
-            let dir = args.out.clone().unwrap_or(default_dir);
-            create_dir(&dir)?;
-            for t in tables {
-                let path = dir.join(format!("{}.csv", t.name));
-                let info = ExportInfo {
-                    table: Some(t.name.clone()),
-                    ..info.clone()
-                };
-                write_file_atomic(&path, &tables::table_csv(t)?)?;
-                write_file_atomic(&sidecar_path(&path), &sidecar_bytes(&info, &path)?)?;
-                println!("{}", path.display());
+        // check_format let only JSON and CSV through.
+        _ => match &args.out {
+            Some(out) if out.as_os_str() == "-" => match tables.as_slice() {
+                [one] => Destination::Given(out.clone()).write(
+                    &tables::table_csv(one)?,
+                    None,
+                    args.force,
+                ),
+                _ => Err(CliError::BadInput(format!(
+                    "--out - writes one CSV table: give --table NAME (this session's tables: {}) or --format json",
+                    tables.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(", ")
+                ))),
+            },
+            given => {
+                let dir = given.clone().unwrap_or(default_dir);
+                create_dir(&dir)?;
+                for t in &tables {
+                    let path = dir.join(format!("{}.csv", t.name));
+                    let to = match given {
+                        Some(_) => Destination::Given(path),
+                        None => Destination::Default(path),
+                    };
+                    let info = ExportInfo {
+                        table: Some(t.name.clone()),
+                        ..info.clone()
+                    };
+                    to.write(&tables::table_csv(t)?, Some(&info), args.force)?;
+                }
+                Ok(())
             }
-        }
+        },
     }
-    Ok(())
 }
 
 /// Run `wingbeat export`: write the file and print its path on stdout.
 pub fn run(args: &ExportArgs) -> CliResult {
     let (s, results) = open(&args.session)?;
+    let single_file = !(args.what == What::Tables && args.format == Format::Csv);
+    if let (Some(out), true) = (&args.out, single_file) {
+        check_user_output(out, args.force)?;
+    }
     if args.what == What::Tables {
         return export_tables(&s, &results, args);
     }
@@ -114,36 +209,37 @@ pub fn run(args: &ExportArgs) -> CliResult {
             },
         },
     )?;
-    write(&s, &rendered, args.out.as_deref())
+    write(&s, &rendered, args.out.as_deref(), args.force)
 }
 
 /// The session `name` (path, id or unique prefix) and its results.
 pub(super) fn open(name: &str) -> Result<(Session, StudyResults), CliError> {
     let root = session::sessions_root()?;
     let s = Session::open(&root, name).map_err(CliError::NamedSession)?;
-    let results: StudyResults = s.read_result(names::RESULTS).map_err(|_| {
-        CliError::BadInput(format!(
-            "session {} has no results yet (status: see `wingbeat show {}`)",
-            s.id(),
-            s.id()
-        ))
-    })?;
+    let results: StudyResults = s
+        .read_result_opt(names::RESULTS)
+        .map_err(|e| CliError::Failure(e.to_string()))?
+        .ok_or_else(|| {
+            CliError::BadInput(format!(
+                "session {} has no results yet (status: see `wingbeat show {}`)",
+                s.id(),
+                s.id()
+            ))
+        })?;
     Ok((s, results))
 }
 
 /// Writes an export to `out` (default `exports/NAME.EXT` in the session),
-/// every piece and the sidecar, and prints its path on stdout.
-pub(super) fn write(s: &Session, rendered: &export::Rendered, out: Option<&Path>) -> CliResult {
-    let path = match out {
-        Some(p) => p.to_path_buf(),
-        None => s.path().join(names::EXPORTS_DIR).join(rendered.file_name()),
+/// every piece and the sidecar, and reports its path.
+pub(super) fn write(
+    s: &Session,
+    rendered: &export::Rendered,
+    out: Option<&Path>,
+    force: bool,
+) -> CliResult {
+    let to = match out {
+        Some(p) => Destination::Given(p.to_path_buf()),
+        None => Destination::Default(s.path().join(names::EXPORTS_DIR).join(rendered.file_name())),
     };
-    for (file, bytes) in rendered.files(&path)? {
-        if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
-            create_dir(dir)?;
-        }
-        write_file_atomic(&file, &bytes)?;
-    }
-    println!("{}", path.display());
-    Ok(())
+    to.write_rendered(rendered, force)
 }

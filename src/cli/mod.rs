@@ -4,10 +4,25 @@
 //! Floor 8 of `docs/architecture.md`: flags in, one call into `job` or
 //! `export`, output out; [`error`] is where every error becomes an exit code.
 
+/// Print a formatted line on standard output: `outln!("{x}")?` (a
+/// [`CliResult`]; a closed pipe is [`CliError::is_closed_pipe`]).
+macro_rules! outln {
+    () => { $crate::cli::output::print_line("") };
+    ($($arg:tt)*) => { $crate::cli::output::print_line(&format!($($arg)*)) };
+}
+
+/// A formatted message on standard error (lost, not fatal, if stderr is closed).
+macro_rules! note {
+    ($($arg:tt)*) => { $crate::cli::output::note(&format!($($arg)*)) };
+}
+
 pub mod bench;
 pub mod error;
 pub mod eval;
 pub mod export;
+pub mod keys;
+pub mod manage;
+pub mod manual;
 pub mod merge;
 pub mod output;
 pub mod plot;
@@ -19,6 +34,7 @@ pub mod run;
 pub mod schema;
 pub mod show;
 pub mod slurm;
+pub mod tables;
 
 use clap::{Parser, Subcommand};
 
@@ -42,8 +58,11 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// List the bird and study presets.
+    /// List the built-in studies (optimisation, scan, wake) and birds.
     Presets {
+        /// Only this kind of preset.
+        #[arg(long, value_enum)]
+        kind: Option<presets::PresetKind>,
         /// Print one JSON document.
         #[arg(long)]
         json: bool,
@@ -79,6 +98,18 @@ pub enum Command {
     /// Draw a figure of a session (power curve, kinematics, envelopes,
     /// histories, wingbeat, wake) as SVG.
     Plot(plot::PlotArgs),
+    /// Stop the worker of running sessions (SIGTERM; waits for `cancelled`; checkpoints are kept).
+    Cancel(manage::CancelArgs),
+    /// Delete sessions (asks first unless --yes; refuses a running one unless --force).
+    Rm(manage::RmArgs),
+    /// Print a shell completion script: `wingbeat completions bash > ~/.local/share/bash-completion/completions/wingbeat`.
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print the manual page, or write one page per command with --out DIR.
+    Man(manual::ManArgs),
     /// Measure the speed of the model on this machine.
     Bench(bench::BenchArgs),
     /// Open the terminal workbench (the default without a subcommand).
@@ -101,7 +132,7 @@ pub fn main() -> Start {
     let cli = Cli::parse();
     let result = match &cli.command {
         None | Some(Command::Tui) => return Start::Workbench,
-        Some(Command::Presets { json }) => presets::run(*json),
+        Some(Command::Presets { kind, json }) => presets::run(*kind, *json),
         Some(Command::Eval(args)) => eval::run(args),
         Some(Command::Run(args)) => run::run(args),
         Some(Command::Merge(args)) => merge::run(args),
@@ -112,6 +143,10 @@ pub fn main() -> Start {
         Some(Command::Schema(args)) => schema::run(args),
         Some(Command::Export(args)) => export::run(args),
         Some(Command::Plot(args)) => plot::run(args),
+        Some(Command::Cancel(args)) => manage::cancel(args),
+        Some(Command::Rm(args)) => manage::rm(args),
+        Some(Command::Completions { shell }) => manual::completions(*shell),
+        Some(Command::Man(args)) => manual::man(args),
         Some(Command::Bench(args)) => bench::run(args),
     };
     Start::Exit(exit_code(result))
@@ -120,9 +155,10 @@ pub fn main() -> Start {
 /// The exit code of a command's result, its error reported on stderr.
 pub fn exit_code(result: CliResult) -> i32 {
     match result {
-        Ok(()) => 0,
+        Ok(()) => error::SUCCESS,
+        Err(e) if e.is_closed_pipe() => error::SUCCESS,
         Err(e) => {
-            eprintln!("wingbeat: error: {e}");
+            output::note(&format!("wingbeat: error: {e}"));
             e.exit_code()
         }
     }

@@ -9,6 +9,7 @@ use std::path::PathBuf;
 
 use super::error::{CliError, CliResult};
 use super::export::{open, write};
+use super::output::check_user_output;
 use crate::export::figure::Plot;
 use crate::export::{self, plot};
 use crate::job::histories::stored_or_replayed;
@@ -25,22 +26,28 @@ pub struct PlotArgs {
     /// best of the first point); `wake`: the wake case (default 0).
     #[arg(long)]
     pub solution: Option<String>,
-    /// Output file, ending in `.svg` (default:
-    /// `exports/plot-WHAT[-ID].svg` in the session directory).
-    #[arg(long, value_name = "FILE.svg")]
+    /// Output file, ending in `.svg`, or `-` for standard output (default:
+    /// `exports/plot-WHAT[-ID].svg` in the session directory). An existing
+    /// file needs --force.
+    #[arg(long, value_name = "FILE.svg", value_hint = clap::ValueHint::FilePath)]
     pub out: Option<PathBuf>,
+    /// Overwrite an existing file given by --out.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Run `wingbeat plot`: write the figure and its sidecar, print its path.
 pub fn run(args: &PlotArgs) -> CliResult {
     if let Some(out) = &args.out {
-        if out.extension().and_then(|e| e.to_str()) != Some(plot::EXTENSION) {
+        let svg = out.extension().and_then(|e| e.to_str()) == Some(plot::EXTENSION);
+        if !svg && out.as_os_str() != "-" {
             return Err(CliError::BadInput(format!(
                 "--out {}: figures are SVG files; give a path ending in .svg (PNG is not \
                  written: see docs/formats.md#figures)",
                 out.display()
             )));
         }
+        check_user_output(out, args.force)?;
     }
     let (s, results) = open(&args.session)?;
     let histories = |id: &str| stored_or_replayed(&s, &results, id);
@@ -50,5 +57,5 @@ pub fn run(args: &PlotArgs) -> CliResult {
         histories: &histories,
     };
     let rendered = plot::render(&source, args.what, args.solution.as_deref())?;
-    write(&s, &rendered, args.out.as_deref())
+    write(&s, &rendered, args.out.as_deref(), args.force)
 }

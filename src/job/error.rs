@@ -58,6 +58,19 @@ pub enum JobError {
         /// Its missing units.
         missing: usize,
     },
+    /// `--resume` of a session with another study than the one it records.
+    #[error(
+        "--resume: session {session} holds the study `{recorded}`, not `{asked}`; \
+         resume it as `wingbeat run {recorded} --resume --session {session}`"
+    )]
+    ResumeOtherStudy {
+        /// The session id.
+        session: String,
+        /// The study it records.
+        recorded: String,
+        /// The study asked for.
+        asked: String,
+    },
     /// `--resume` of a session whose worker still runs.
     #[error("session {session} is still running (pid {pid}); cancel it before resuming")]
     StillRunning {
@@ -152,9 +165,6 @@ pub enum JobError {
         /// The session directory.
         session: PathBuf,
     },
-    /// A signal stopped the optimisation a wake study runs first.
-    #[error("cancelled")]
-    WakeSourceCancelled,
     /// The stored time histories could not be written.
     #[error("{0}")]
     Histories(String),
@@ -295,6 +305,28 @@ pub enum SlurmError {
          (see `sinfo`)"
     )]
     Partition(String),
+    /// A value for a script holds a control character.
+    #[error(
+        "{what} \"{value}\": holds a control character (a newline, tab or escape); a value \
+         written into a SLURM script must be one line of printable text"
+    )]
+    ControlCharacter {
+        /// The flag or what the value is.
+        what: String,
+        /// The value, escaped.
+        value: String,
+    },
+    /// `--mem` is not an amount of memory.
+    #[error(
+        "--mem {0:?}: expected a whole number with an optional unit K, M, G or T, e.g. --mem 4G"
+    )]
+    Mem(String),
+    /// `--sbatch-arg` is not an option.
+    #[error(
+        "--sbatch-arg {0:?}: expected one sbatch option starting with `-`, e.g. \
+         --sbatch-arg=--gres=gpu:1"
+    )]
+    SbatchArg(String),
     /// `--dir` cannot hold the sessions.
     #[error("--dir {}: {reason}", .path.display())]
     Dir {

@@ -1,7 +1,7 @@
 //! A scan into its session: evaluations at fixed kinematics, its tables and
 //! summary in a results document (a scan has no points).
 
-use super::control::{install_cancel_handlers, thread_pool, CANCEL};
+use super::control::{install_cancel_handlers, thread_pool, CANCEL, HEARTBEAT};
 use super::error::{JobError, Result};
 use super::finish::{finished, placeholder_settings, stopped};
 use super::record;
@@ -23,12 +23,15 @@ pub fn execute(
         .map_err(|e| JobError::Scan(e.into()))?;
     let pool = thread_pool(threads)?;
     let record = record::started(session, inputs, threads)?;
-    let writer = session.progress_writer(0, "scan");
+    let writer = std::sync::Arc::new(session.progress_writer(0, "scan"));
+    let heartbeat = writer.start_heartbeat(HEARTBEAT);
     let progress = |done: usize, total: usize| {
         let _ = writer.set_total(total as u64);
         let _ = writer.set_done(done as u64);
     };
-    let out = match pool.install(|| run_scan(spec, &bird, &CANCEL, &progress)) {
+    let out = pool.install(|| run_scan(spec, &bird, &CANCEL, &progress));
+    heartbeat.stop();
+    let out = match out {
         Ok(out) => out,
         Err(e) => return Err(stopped(session, JobError::Scan(e))),
     };
@@ -47,6 +50,6 @@ pub fn execute(
         wake: None,
         provenance: None,
     };
-    finished(session, &mut results, &record, None)?;
+    finished(session, &mut results, &record, None, None)?;
     Ok(results)
 }
