@@ -10,24 +10,6 @@ mod readers;
 use cli_support::{json, wingbeat};
 use std::path::{Path, PathBuf};
 
-/// Validates each `(schema, document)` pair; prints `ok NAME` or the errors.
-const VALIDATE: &str = r#"
-import json, sys
-from jsonschema import validators
-args = sys.argv[1:]
-bad = 0
-for schema_path, doc_path in zip(args[0::2], args[1::2]):
-    schema = json.load(open(schema_path))
-    cls = validators.validator_for(schema)
-    cls.check_schema(schema)
-    errors = list(cls(schema).iter_errors(json.load(open(doc_path))))
-    for e in errors[:5]:
-        print("error", doc_path, "/".join(map(str, e.absolute_path)), e.message[:300])
-    bad += len(errors)
-    print("ok" if not errors else "bad", doc_path)
-sys.exit(1 if bad else 0)
-"#;
-
 fn stdout_to(out: std::process::Output, path: &Path) -> PathBuf {
     assert!(
         out.status.success(),
@@ -126,7 +108,7 @@ fn documents_of_real_runs_validate_against_the_printed_schemas() {
         files.push(doc.clone());
     }
     let refs: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
-    let lines = readers::run_python("jsonschema validation", VALIDATE, &refs);
+    let lines = readers::run_python("jsonschema validation", readers::VALIDATE_SCHEMAS, &refs);
     assert_eq!(
         lines.iter().filter(|l| l.starts_with("ok ")).count(),
         pairs.len(),

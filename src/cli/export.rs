@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use super::error::{CliError, CliResult};
 use super::output::{check_user_output, report_written, write_user_output};
 use crate::export::document::{sidecar_bytes, sidecar_path, ExportInfo};
-use crate::export::{self, tables, ExportError, Format, FrameChoice, PictureOptions, What};
+use crate::export::{self, tables, Format, FrameChoice, PictureOptions, What};
 use crate::job::histories::stored_or_replayed;
 use crate::session::{self, names, Session};
 use crate::study::results::StudyResults;
@@ -25,12 +25,15 @@ pub struct ExportArgs {
     /// Solution id (`POINT.RANK`, e.g. `0.1`); default: the best of the first point.
     #[arg(long)]
     pub solution: Option<String>,
-    /// File format.
+    /// File format: csv, json; for wakes, fields, postures and paths also
+    /// vtk (legacy), vtp, vtu, vts (VTK XML; see docs/formats.md#exports).
     #[arg(long, value_enum, default_value = "csv")]
     pub format: Format,
     /// Output file, `-` for standard output (default: `exports/WHAT[-ID].EXT`
     /// in the session directory; for `--what tables --format csv`, a
-    /// directory for one file per table). An existing file needs --force.
+    /// directory for one file per table; a `.pvd` or `.vtm` collection puts
+    /// its pieces in the directory of its name beside it). An existing file
+    /// needs --force.
     #[arg(long, value_hint = clap::ValueHint::AnyPath)]
     pub out: Option<PathBuf>,
     /// Overwrite existing regular files given by --out.
@@ -92,10 +95,47 @@ impl Destination {
     }
 }
 
+impl Destination {
+    /// Writes every file of `rendered` ([`export::Rendered::files`]: a
+    /// collection's pieces, its index, the sidecar), then reports the
+    /// export's path. Standard output takes a one-file export only, without
+    /// its sidecar.
+    fn write_rendered(&self, rendered: &export::Rendered, force: bool) -> CliResult {
+        match self {
+            Destination::Given(path) if path.as_os_str() == "-" => match rendered.bytes() {
+                Some(bytes) => write_user_output(path, bytes, force),
+                None => Err(CliError::BadInput(format!(
+                    "--out -: a .{} collection is several files; give --out PATH.{}",
+                    rendered.extension, rendered.extension
+                ))),
+            },
+            Destination::Given(path) => {
+                for (file, bytes) in rendered.files(path)? {
+                    if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
+                        create_dir(dir)?;
+                    }
+                    write_user_output(&file, &bytes, force)?;
+                }
+                report_written(path)
+            }
+            Destination::Default(path) => {
+                for (file, bytes) in rendered.files(path)? {
+                    if let Some(dir) = file.parent() {
+                        create_dir(dir)?;
+                    }
+                    session::write_atomic(&file, &bytes)?;
+                }
+                outln!("{}", path.display())
+            }
+        }
+    }
+}
+
 /// Writes the study's tables: one CSV file each with its sidecar (into a
 /// directory; one table to standard output with `--out -`), or one JSON
 /// file.
 fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliResult {
+    export::request::check_format(What::Tables, args.format)?;
     let tables = tables::select(results, args.table.as_deref())?;
     let default_dir = s.path().join(names::EXPORTS_DIR);
     let info = ExportInfo::new(s, results, What::Tables, args.format, None);
@@ -107,7 +147,8 @@ fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliR
             };
             to.write(&tables::tables_json(&tables, &info)?, None, args.force)
         }
-        Format::Csv => match &args.out {
+        // check_format let only JSON and CSV through.
+        _ => match &args.out {
             Some(out) if out.as_os_str() == "-" => match tables.as_slice() {
                 [one] => Destination::Given(out.clone()).write(
                     &tables::table_csv(one)?,
@@ -137,26 +178,12 @@ fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliR
                 Ok(())
             }
         },
-        Format::Vtk => {
-            Err(ExportError::Unsupported("--format vtk applies to --what wake and field").into())
-        }
     }
 }
 
 /// Run `wingbeat export`: write the file and print its path on stdout.
 pub fn run(args: &ExportArgs) -> CliResult {
-    let root = session::sessions_root()?;
-    let s = Session::open(&root, &args.session).map_err(CliError::NamedSession)?;
-    let results: StudyResults = s
-        .read_result_opt(names::RESULTS)
-        .map_err(|e| CliError::Failure(e.to_string()))?
-        .ok_or_else(|| {
-            CliError::BadInput(format!(
-                "session {} has no results yet (status: see `wingbeat show {}`)",
-                s.id(),
-                s.id()
-            ))
-        })?;
+    let (s, results) = open(&args.session)?;
     let single_file = !(args.what == What::Tables && args.format == Format::Csv);
     if let (Some(out), true) = (&args.out, single_file) {
         check_user_output(out, args.force)?;
@@ -182,14 +209,37 @@ pub fn run(args: &ExportArgs) -> CliResult {
             },
         },
     )?;
-    let to = match &args.out {
-        Some(p) => Destination::Given(p.clone()),
-        None => Destination::Default(s.path().join(names::EXPORTS_DIR).join(format!(
-            "{}.{}",
-            rendered.name,
-            args.format.extension()
-        ))),
+    write(&s, &rendered, args.out.as_deref(), args.force)
+}
+
+/// The session `name` (path, id or unique prefix) and its results.
+pub(super) fn open(name: &str) -> Result<(Session, StudyResults), CliError> {
+    let root = session::sessions_root()?;
+    let s = Session::open(&root, name).map_err(CliError::NamedSession)?;
+    let results: StudyResults = s
+        .read_result_opt(names::RESULTS)
+        .map_err(|e| CliError::Failure(e.to_string()))?
+        .ok_or_else(|| {
+            CliError::BadInput(format!(
+                "session {} has no results yet (status: see `wingbeat show {}`)",
+                s.id(),
+                s.id()
+            ))
+        })?;
+    Ok((s, results))
+}
+
+/// Writes an export to `out` (default `exports/NAME.EXT` in the session),
+/// every piece and the sidecar, and reports its path.
+pub(super) fn write(
+    s: &Session,
+    rendered: &export::Rendered,
+    out: Option<&Path>,
+    force: bool,
+) -> CliResult {
+    let to = match out {
+        Some(p) => Destination::Given(p.to_path_buf()),
+        None => Destination::Default(s.path().join(names::EXPORTS_DIR).join(rendered.file_name())),
     };
-    let sidecar = rendered.sidecar.then_some(&rendered.info);
-    to.write(&rendered.bytes, sidecar, args.force)
+    to.write_rendered(rendered, force)
 }

@@ -25,6 +25,7 @@ pub mod manage;
 pub mod manual;
 pub mod merge;
 pub mod output;
+pub mod plot;
 pub mod presets;
 pub mod progress;
 pub mod record;
@@ -95,6 +96,9 @@ pub enum Command {
     Schema(schema::SchemaArgs),
     /// Export solutions or a solution's time histories from a session.
     Export(export::ExportArgs),
+    /// Draw a figure of a session (power curve, kinematics, envelopes,
+    /// histories, wingbeat, wake) as SVG.
+    Plot(plot::PlotArgs),
     /// Stop the worker of running sessions (SIGTERM; waits for `cancelled`; checkpoints are kept).
     Cancel(manage::CancelArgs),
     /// Delete sessions (asks first unless --yes; refuses a running one unless --force).
@@ -139,6 +143,7 @@ pub fn main() -> Start {
         Some(Command::Rerun(args)) => rerun::run(args),
         Some(Command::Schema(args)) => schema::run(args),
         Some(Command::Export(args)) => export::run(args),
+        Some(Command::Plot(args)) => plot::run(args),
         Some(Command::Cancel(args)) => manage::cancel(args),
         Some(Command::Rm(args)) => manage::rm(args),
         Some(Command::Completions { shell }) => manual::completions(*shell),

@@ -18,7 +18,7 @@ use super::error::{CliError, CliResult};
 use super::output::print_json;
 use crate::export::document::{
     HistoriesDocument, PathsDocument, PosturesDocument, Sidecar, SolutionsDocument, TablesDocument,
-    WakeDocument,
+    WakeDocument, WakeSeriesDocument,
 };
 use crate::preset::provenance::Provenance;
 use crate::session::{Manifest, Progress};
@@ -112,8 +112,13 @@ const DOCUMENTS: &[Document] = &[
         schema_of::<WakeDocument>,
     ),
     (
+        "export-wake-series",
+        "`export --what wake-series --format json`",
+        schema_of::<WakeSeriesDocument>,
+    ),
+    (
         "export-sidecar",
-        "FILE.meta.json beside a CSV or VTK export and the field JSON",
+        "FILE.meta.json beside a CSV, VTK or SVG export, a .pvd or .vtm index and the field JSON",
         schema_of::<Sidecar>,
     ),
 ];

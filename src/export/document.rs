@@ -20,7 +20,7 @@ use crate::preset::provenance::Provenance;
 use crate::session::Session;
 use crate::study::results::StudyResults;
 use crate::study::results::{Condition, Solution, Table};
-use crate::wake::Wake;
+use crate::wake::{Wake, WakeSeries};
 
 /// Version of the export documents and sidecars; bump on incompatible changes.
 pub const EXPORT_SCHEMA_VERSION: u32 = 1;
@@ -213,4 +213,17 @@ pub struct WakeDocument {
     /// The wake.
     #[serde(flatten)]
     pub wake: Wake,
+}
+
+/// `--what wake-series --format json`: the stored series
+/// (`wake-series-N.json`) with the export's `schema_version` and `info`.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct WakeSeriesDocument {
+    /// [`EXPORT_SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// What it is and what produced it.
+    pub info: ExportInfo,
+    /// The series.
+    #[serde(flatten)]
+    pub series: WakeSeries,
 }

@@ -5,17 +5,14 @@ use std::path::{Path, PathBuf};
 
 use super::document::{
     sidecar_bytes, sidecar_path, ExportInfo, HistoriesDocument, PointSolutions, SolutionsDocument,
-    WakeDocument, EXPORT_SCHEMA_VERSION,
+    EXPORT_SCHEMA_VERSION,
 };
 use super::history::{HistoryColumns, HistoryTable};
-use super::wingbeat::{self as wx, PictureInfo};
-use super::{pretty, solutions, wake as wk, ExportError};
-use crate::model::geometry::PathFrame;
-use crate::session::{names, Session};
-use crate::study::replay::{self, SolutionWing};
+use super::vtk_xml::Collection;
+use super::{pretty, solutions, wake_render, wingbeat as wx, ExportError};
+use crate::session::Session;
+use crate::study::replay;
 use crate::study::results::StudyResults;
-use crate::wake::field::FieldGrid;
-use crate::wake::Wake;
 
 /// What to export.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -28,8 +25,10 @@ pub enum What {
     Forces,
     /// The study's tables (one CSV file per table, or one JSON file).
     Tables,
-    /// Wake markers (needs a wake in the session).
+    /// Wake markers at the end of the run (needs a wake in the session).
     Wake,
+    /// The wake at every stored step: a time series (needs a wake).
+    WakeSeries,
     /// Velocity and vorticity field planes (needs a wake in the session).
     Field,
     /// The wing's outline at `--instants` instants of one solution's beat.
@@ -47,10 +46,28 @@ impl What {
             What::Forces => "forces",
             What::Tables => "tables",
             What::Wake => "wake",
+            What::WakeSeries => "wake-series",
             What::Field => "field",
             What::Postures => "postures",
             What::Paths => "paths",
         }
+    }
+
+    /// The formats this export is written in, the default first
+    /// (docs/formats.md#exports).
+    pub fn formats(self) -> &'static [Format] {
+        use Format::*;
+        match self {
+            What::Solutions | What::Kinematics | What::Forces | What::Tables => &[Csv, Json],
+            What::Wake | What::Postures | What::Paths => &[Csv, Json, Vtk, Vtp, Vtu],
+            What::WakeSeries => &[Csv, Json, Vtp, Vtu],
+            What::Field => &[Csv, Json, Vtk, Vtu, Vts],
+        }
+    }
+
+    /// Whether the export is of a wake case (`--solution` is a case number).
+    pub fn of_wake(self) -> bool {
+        matches!(self, What::Wake | What::WakeSeries | What::Field)
     }
 }
 
@@ -61,17 +78,42 @@ pub enum Format {
     Csv,
     /// JSON.
     Json,
-    /// Legacy VTK (ParaView), for wakes, fields, postures and paths.
+    /// Legacy VTK (ASCII), for wakes, fields, postures and paths.
     Vtk,
+    /// VTK XML PolyData, for wakes, wake series (`.pvd`), postures and paths.
+    Vtp,
+    /// VTK XML UnstructuredGrid (meshio reads it), for every VTK export.
+    Vtu,
+    /// VTK XML StructuredGrid, for field planes (a `.vtm` of one per plane).
+    Vts,
 }
 
 impl Format {
-    /// The file extension.
+    /// The file extension of one file in this format.
     pub fn extension(self) -> &'static str {
         match self {
             Format::Csv => "csv",
             Format::Json => "json",
             Format::Vtk => "vtk",
+            Format::Vtp => "vtp",
+            Format::Vtu => "vtu",
+            Format::Vts => "vts",
+        }
+    }
+
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        self.extension()
+    }
+
+    /// The extension of the file `what` is written to in this format: a
+    /// collection's index (`.pvd` for a wake series in VTK XML, `.vtm` for
+    /// field planes as StructuredGrids), else [`Format::extension`].
+    pub fn file_extension(self, what: What) -> &'static str {
+        match (what, self) {
+            (What::WakeSeries, Format::Vtp | Format::Vtu) => "pvd",
+            (What::Field, Format::Vts) => "vtm",
+            _ => self.extension(),
         }
     }
 }
@@ -130,27 +172,93 @@ pub struct Source<'a> {
     pub histories: HistorySource<'a>,
 }
 
-/// The bytes of an export, its default file stem (`kinematics-0.1`) and
-/// what it is.
+/// What an export is: one file, or pieces tied together by an index file.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Content {
+    /// One file's bytes.
+    File(Vec<u8>),
+    /// A `.pvd` or `.vtm` and its pieces.
+    Collection(Collection),
+}
+
+/// The content of an export, its default file stem (`kinematics-0.1`), the
+/// extension of its file and what it is.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rendered {
-    /// The file's contents.
-    pub bytes: Vec<u8>,
     /// Default file name without extension.
     pub name: String,
+    /// The file's extension (`pvd` and `vtm` for collections).
+    pub extension: &'static str,
+    /// The file, or the collection.
+    pub content: Content,
     /// What it is and what produced it: in a JSON export's `info`, else in
     /// its sidecar.
     pub info: ExportInfo,
-    /// The bytes do not carry the info (CSV, VTK, the field JSON array):
-    /// the export is written with a sidecar ([`Rendered::files`]).
+    /// The content does not carry the info (CSV, VTK, a collection, the
+    /// field JSON array): the export is written with a sidecar
+    /// ([`Rendered::files`]).
     pub sidecar: bool,
 }
 
 impl Rendered {
-    /// The files that make the export at `path`: the export, then its
-    /// sidecar `PATH.meta.json` when it needs one.
+    /// An export of `request` with `content` and `info`; the sidecar is
+    /// decided here, for every export alike.
+    pub fn new(name: String, request: &Request, content: Content, info: ExportInfo) -> Rendered {
+        // A JSON document carries its info, but the field planes are a bare array.
+        let sidecar = request.format != Format::Json || request.what == What::Field;
+        Rendered {
+            name,
+            extension: request.format.file_extension(request.what),
+            content,
+            info,
+            sidecar,
+        }
+    }
+
+    /// The default file name, `NAME.EXT`.
+    pub fn file_name(&self) -> String {
+        format!("{}.{}", self.name, self.extension)
+    }
+
+    /// The bytes of a one-file export (`None` for a collection).
+    pub fn bytes(&self) -> Option<&[u8]> {
+        match &self.content {
+            Content::File(b) => Some(b),
+            Content::Collection(_) => None,
+        }
+    }
+
+    /// Every file to write for an export to `path`, in writing order: a
+    /// collection's pieces go into the directory `path` without its
+    /// extension (`exports/wake-series-0/frame-0000.vtp` beside
+    /// `exports/wake-series-0.pvd`), then its index, which names them
+    /// relative to itself; last the sidecar `PATH.meta.json` when the
+    /// export needs one (one per collection, beside its index).
+    /// A collection's `path` must end in its extension (the pieces'
+    /// directory is the path without it).
     pub fn files(&self, path: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>, ExportError> {
-        let mut files = vec![(path.to_path_buf(), self.bytes.clone())];
+        let mut files = match &self.content {
+            Content::File(bytes) => vec![(path.to_path_buf(), bytes.clone())],
+            Content::Collection(c) => {
+                if path.extension().and_then(|e| e.to_str()) != Some(self.extension) {
+                    return Err(ExportError::CollectionPath {
+                        path: path.display().to_string(),
+                        extension: self.extension,
+                    });
+                }
+                let dir = path.with_extension("");
+                let stem = dir
+                    .file_name()
+                    .map_or_else(|| "pieces".into(), |s| s.to_string_lossy().into_owned());
+                let mut files: Vec<(PathBuf, Vec<u8>)> = c
+                    .pieces
+                    .iter()
+                    .map(|p| (dir.join(&p.file), p.bytes.clone()))
+                    .collect();
+                files.push((path.to_path_buf(), c.index(&stem)));
+                files
+            }
+        };
         if self.sidecar {
             files.push((sidecar_path(path), sidecar_bytes(&self.info, path)?));
         }
@@ -167,9 +275,27 @@ pub fn default_name(what: What, id: &str) -> String {
     }
 }
 
+/// Refuses a format `what` is not written in, naming those it is.
+pub fn check_format(what: What, format: Format) -> Result<(), ExportError> {
+    let allowed = what.formats();
+    if allowed.contains(&format) {
+        return Ok(());
+    }
+    Err(ExportError::Format {
+        what: what.name(),
+        format: format.name(),
+        allowed: allowed
+            .iter()
+            .map(|f| f.name())
+            .collect::<Vec<_>>()
+            .join(", "),
+    })
+}
+
 /// Renders one export (every `what` but [`What::Tables`], which is one
 /// file per table: see [`super::tables`]).
 pub fn render(source: &Source, request: &Request) -> Result<Rendered, ExportError> {
+    check_format(request.what, request.format)?;
     let info = |solution: Option<String>| {
         ExportInfo::new(
             source.session,
@@ -179,40 +305,40 @@ pub fn render(source: &Source, request: &Request) -> Result<Rendered, ExportErro
             solution,
         )
     };
-    let (bytes, name, info) =
-        match request.what {
-            What::Tables => {
-                return Err(ExportError::Unsupported(
-                    "--what tables writes one file per table; use `wingbeat export`",
-                ))
-            }
-            What::Wake | What::Field => render_wake(source.session, request, &info)?,
-            What::Postures | What::Paths => render_pictures(source.results, request, &info)?,
-            _ if request.format == Format::Vtk => return Err(ExportError::Unsupported(
-                "--format vtk applies to --what wake, field, postures and paths; use csv or json",
-            )),
-            What::Solutions => {
-                let info = info(None);
-                let bytes = solutions_bytes(source.results, request.format, &info)?;
-                (bytes, default_name(What::Solutions, ""), info)
-            }
-            What::Kinematics | What::Forces => render_histories(source, request, &info)?,
-        };
-    // A JSON document carries its info, but the field planes are a bare array.
-    let sidecar = request.format != Format::Json || request.what == What::Field;
-    Ok(Rendered {
-        bytes,
-        name,
-        info,
-        sidecar,
-    })
+    let file = |name: String, bytes: Vec<u8>, info: ExportInfo| {
+        Rendered::new(name, request, Content::File(bytes), info)
+    };
+    match request.what {
+        What::Tables => Err(ExportError::Unsupported(
+            "--what tables writes one file per table; use `wingbeat export`",
+        )),
+        What::Wake | What::WakeSeries | What::Field => {
+            wake_render::render(source.session, request, &info)
+        }
+        What::Postures | What::Paths => {
+            let id = solution_or_default(source.results, request.solution)?;
+            let wing = wx::solution_wing(source.results, &id)?;
+            let info = info(Some(id.clone()));
+            let bytes = wx::picture_bytes(&wing, request, &info)?;
+            Ok(file(default_name(request.what, &id), bytes, info))
+        }
+        What::Solutions => {
+            let info = info(None);
+            let bytes = solutions_bytes(source.results, request.format, &info)?;
+            Ok(file(default_name(What::Solutions, ""), bytes, info))
+        }
+        What::Kinematics | What::Forces => {
+            let (bytes, name, info) = render_histories(source, request, &info)?;
+            Ok(file(name, bytes, info))
+        }
+    }
 }
 
 /// What a renderer returns: the bytes, the default file stem, the info.
 type Parts = (Vec<u8>, String, ExportInfo);
 
 /// The [`ExportInfo`] of a renderer's export of a solution (or none).
-type InfoOf<'a> = &'a dyn Fn(Option<String>) -> ExportInfo;
+pub type InfoOf<'a> = &'a dyn Fn(Option<String>) -> ExportInfo;
 
 fn solutions_bytes(
     results: &StudyResults,
@@ -239,7 +365,8 @@ fn solutions_bytes(
     })?)
 }
 
-fn solution_or_default(
+/// `solution`, or the best solution of the first point.
+pub fn solution_or_default(
     results: &StudyResults,
     solution: Option<&str>,
 ) -> Result<String, ExportError> {
@@ -291,101 +418,4 @@ pub fn instants_for(what: What, instants: Option<usize>) -> Result<usize, Export
         });
     }
     Ok(value)
-}
-
-fn render_pictures(
-    results: &StudyResults,
-    request: &Request,
-    info: InfoOf,
-) -> Result<Parts, ExportError> {
-    let id = solution_or_default(results, request.solution)?;
-    let wing = wx::solution_wing(results, &id)?;
-    let info = info(Some(id.clone()));
-    let bytes = picture_bytes(&wing, request, &info)?;
-    Ok((bytes, default_name(request.what, &id), info))
-}
-
-/// The bytes of a picture export (`What::Postures` or `What::Paths`) of one
-/// wing: geometry of its stored kinematics, no aerodynamics; a JSON
-/// document carries `export` in its `info`.
-pub fn picture_bytes(
-    wing: &SolutionWing,
-    request: &Request,
-    export: &ExportInfo,
-) -> Result<Vec<u8>, ExportError> {
-    let (what, format, options) = (request.what, request.format, request.pictures);
-    let n = instants_for(what, options.instants)?;
-    let frame = match options.frame {
-        FrameChoice::Body => PathFrame::Body,
-        FrameChoice::StillAir => PathFrame::still_air(wing.condition.speed_ms),
-    };
-    let g = &wing.geometry;
-    let info = PictureInfo {
-        source: wing.id.clone(),
-        frame,
-        wing_length_m: g.wing_length_m(),
-        wrist_m: g.wrist_m(),
-    };
-    let k = &wing.kinematics;
-    if what == What::Postures {
-        let postures = g.postures(k, n, frame);
-        return match format {
-            Format::Csv => wx::postures_csv(&postures),
-            Format::Json => pretty(&wx::postures_json(&info, &postures, export)),
-            Format::Vtk => Ok(wx::postures_polylines(&postures)
-                .polydata(&wx::vtk_title("postures", &info))
-                .into_bytes()),
-        };
-    }
-    let samples = g.paths(k, n, frame);
-    match format {
-        Format::Csv => wx::paths_csv(&samples),
-        Format::Json => pretty(&wx::paths_json(&info, &samples, export)),
-        Format::Vtk => {
-            let closed = frame == PathFrame::Body && k.frequency_hz > 0.0;
-            Ok(wx::paths_polylines(&samples, closed)
-                .polydata(&wx::vtk_title("paths", &info))
-                .into_bytes())
-        }
-    }
-}
-
-/// Wake markers or field planes of wake case `request.solution` (default `0`).
-fn render_wake(session: &Session, request: &Request, info: InfoOf) -> Result<Parts, ExportError> {
-    let case = request.solution.unwrap_or("0");
-    let index: usize = case
-        .parse()
-        .map_err(|_| ExportError::WakeCaseNumber(request.solution.unwrap_or_default().into()))?;
-    let missing = || ExportError::NoWakeCase {
-        session: session.id().to_string(),
-        index,
-    };
-    let title = format!("wingbeat {} case {index}", session.id());
-    let info = info(Some(index.to_string()));
-    let bytes = if request.what == What::Wake {
-        let wake: Wake = session
-            .read_result(&names::wake_case(index))
-            .map_err(|_| missing())?;
-        match request.format {
-            Format::Csv => wk::markers_csv(&wake.markers).into_bytes(),
-            Format::Json => serde_json::to_vec(&WakeDocument {
-                schema_version: EXPORT_SCHEMA_VERSION,
-                info: info.clone(),
-                wake,
-            })?,
-            Format::Vtk => wk::wake_vtk(&wake.markers, &title).into_bytes(),
-        }
-    } else {
-        let fields: Vec<FieldGrid> = session
-            .read_result(&names::field_case(index))
-            .map_err(|_| missing())?;
-        let first = fields.first().ok_or_else(missing)?;
-        match request.format {
-            Format::Csv => wk::fields_csv(&fields).into_bytes(),
-            Format::Json => serde_json::to_vec_pretty(&fields)?,
-            // Legacy VTK holds one structured grid: the first plane.
-            Format::Vtk => wk::field_vtk(first, &title).into_bytes(),
-        }
-    };
-    Ok((bytes, default_name(request.what, &index.to_string()), info))
 }

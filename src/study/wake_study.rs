@@ -14,7 +14,7 @@ use super::results::{Solution, StudyResults, Table};
 use crate::model::named::UnknownName;
 use crate::model::{Bird, FlightCondition, Kinematics};
 use crate::wake::field::{FieldGrid, FieldPlane};
-use crate::wake::{glide_case, simulate_until, Wake, WakeError, WakeSettings};
+use crate::wake::{glide_case, simulate_until, Wake, WakeError, WakeSeries, WakeSettings};
 
 /// Where a wake study's wingbeats come from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -91,6 +91,8 @@ pub struct WakeCase {
     pub label: String,
     /// The simulated wake.
     pub wake: Wake,
+    /// The wake at every stored step of its march.
+    pub series: WakeSeries,
     /// Field planes at the snapshot phases.
     pub fields: Vec<FieldGrid>,
 }
@@ -218,12 +220,14 @@ impl WakeStudySpec {
         control: WakeControl,
     ) -> Result<WakeCase, WakeError> {
         let (progress, cancel) = (control.progress, control.cancel);
-        let wake = simulate_until(bird, kinematics, condition, settings, progress, cancel)?;
+        let (wake, series) =
+            simulate_until(bird, kinematics, condition, settings, progress, cancel)?;
         let phases = settings.snapshot_phases.clone();
         let fields = wake.field_planes_until(&phases, &self.planes_x_m, &self.plane(), cancel)?;
         Ok(WakeCase {
             label,
             wake,
+            series,
             fields,
         })
     }

@@ -224,7 +224,8 @@ impl super::Wake {
 
     /// Fields on planes at every `x_m` (body axes) with the window of
     /// `template` (its `x_m` is ignored), at every snapshot phase in `phases`
-    /// (nearest snapshot; the end state when there are none), phase-major.
+    /// (nearest snapshot), phase-major. A wake without snapshots (a glide:
+    /// steady, no phase) gives one grid per plane, of the end state.
     pub fn field_planes(
         &self,
         phases: &[f64],
@@ -244,21 +245,47 @@ impl super::Wake {
         template: &FieldPlane,
         cancel: &AtomicBool,
     ) -> Result<Vec<FieldGrid>, WakeError> {
+        let plane = |x: f64| FieldPlane {
+            x_m: x,
+            ..*template
+        };
+        let at_end = (self.time_s, self.end_phase());
+        if self.snapshots.is_empty() {
+            if phases.is_empty() {
+                return Ok(Vec::new());
+            }
+            let mut out = Vec::with_capacity(x_m.len());
+            for &x in x_m {
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(WakeError::Cancelled);
+                }
+                out.push(plane_field_until(
+                    self.view(),
+                    &self.core(),
+                    &plane(x),
+                    at_end,
+                    cancel,
+                )?);
+            }
+            return Ok(out);
+        }
         let mut out = Vec::with_capacity(phases.len() * x_m.len());
         for &phase in phases {
             for &x in x_m {
                 if cancel.load(Ordering::Relaxed) {
                     return Err(WakeError::Cancelled);
                 }
-                let plane = FieldPlane {
-                    x_m: x,
-                    ..*template
-                };
                 let (view, at) = match self.snapshot_near(phase) {
                     Some(s) => (s.view(), (s.time_s, s.phase)),
-                    None => (self.view(), (self.time_s, self.end_phase())),
+                    None => (self.view(), at_end),
                 };
-                out.push(plane_field_until(view, &self.core(), &plane, at, cancel)?);
+                out.push(plane_field_until(
+                    view,
+                    &self.core(),
+                    &plane(x),
+                    at,
+                    cancel,
+                )?);
             }
         }
         Ok(out)
