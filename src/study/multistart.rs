@@ -258,8 +258,10 @@ impl<'a> Progress<'a> {
     }
 }
 
-/// Run SQP from each of `starts` (scaled) on `problem`, in parallel.
-/// `physical_cost` converts a scaled objective back for progress reports.
+/// Run SQP from each of `starts` (scaled) on `problem`: in parallel, or,
+/// with `early_stop: Some(dedupe)`, one after another with early stopping
+/// ([`run_starts_joining`]). `physical_cost` converts a scaled objective
+/// back for progress reports.
 pub fn run_starts(
     problem: &FlightProblem,
     starts: &[(usize, Vec<f64>)],
@@ -267,7 +269,19 @@ pub fn run_starts(
     cancel: &AtomicBool,
     progress: &Progress,
     physical_cost: &(dyn Fn(f64) -> f64 + Sync),
+    early_stop: Option<f64>,
 ) -> Vec<RunOutcome> {
+    if let Some(dedupe) = early_stop {
+        return run_starts_joining(
+            problem,
+            starts,
+            settings,
+            cancel,
+            progress,
+            physical_cost,
+            dedupe,
+        );
+    }
     starts
         .par_iter()
         .map(|(index, x0)| {
@@ -279,10 +293,10 @@ pub fn run_starts(
         .collect()
 }
 
-/// As [`run_starts`], but one start after another, each stopping early
+/// [`run_starts`] with early stopping: one start after another, each stopping early
 /// once it is in the basin of a minimum an earlier one converged to
 /// ([`super::basin`]; minima closer than `dedupe` count as one).
-pub fn run_starts_joining(
+fn run_starts_joining(
     problem: &FlightProblem,
     starts: &[(usize, Vec<f64>)],
     settings: &SqpSettings,

@@ -15,8 +15,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub use super::error::{BirdError, StudyError};
 use super::flight::FlightProblem;
 use super::multistart::{
-    distinct_candidates, max_distance, run_starts, run_starts_joining, start_mesh, Progress,
-    RunOutcome, SearchSettings,
+    distinct_candidates, max_distance, run_starts, start_mesh, Progress, RunOutcome, SearchSettings,
 };
 use super::results::{PointResult, StudyResults, RESULTS_SCHEMA_VERSION};
 use super::spec::{apply_bird_overrides, PointSpec, StudySpec};
@@ -218,26 +217,16 @@ fn search(
             let range = c * CHUNK..((c + 1) * CHUNK).min(plan.mesh.len());
             let starts: Vec<(usize, Vec<f64>)> = range.map(|i| (i, plan.mesh[i].clone())).collect();
             let scale_back = move |objective: f64| objective * weight;
-            let outcomes = if plan.point.spec.search.early_stop {
-                run_starts_joining(
-                    &problem,
-                    &starts,
-                    &settings.search_sqp,
-                    control.cancel,
-                    &progress,
-                    &scale_back,
-                    settings.dedupe_tolerance,
-                )
-            } else {
-                run_starts(
-                    &problem,
-                    &starts,
-                    &settings.search_sqp,
-                    control.cancel,
-                    &progress,
-                    &scale_back,
-                )
-            };
+            let early_stop = plan.point.spec.search.early_stop;
+            let outcomes = run_starts(
+                &problem,
+                &starts,
+                &settings.search_sqp,
+                control.cancel,
+                &progress,
+                &scale_back,
+                early_stop.then_some(settings.dedupe_tolerance),
+            );
             if cancelled() {
                 return Err(StudyError::Cancelled);
             }
@@ -339,6 +328,7 @@ impl Refiner<'_> {
             control.cancel,
             &Progress::new(0, &quiet),
             &|o| o,
+            None,
         );
         if cancelled() {
             return Err(StudyError::Cancelled);
