@@ -5,11 +5,11 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
-use wingbeat::cli::bench::table4_kinematics;
+use wingbeat::model::Kinematics;
 use wingbeat::model::{Bird, EvalOptions, FlightCondition, Kernel, Resolution, WingModel};
 
 fn eval(c: &mut Criterion) {
-    let kin = table4_kinematics();
+    let kin = Kinematics::TABLE_4;
     let cond = FlightCondition::level(12.1);
     let options = EvalOptions::default();
     let mut group = c.benchmark_group("eval_32x400_table4");

@@ -7,7 +7,7 @@
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use wingbeat::cli::bench::table4_kinematics;
+use wingbeat::model::Kinematics;
 use wingbeat::model::{Bird, EvalOptions, FlightCondition, Resolution, WingModel};
 
 fn main() {
@@ -20,7 +20,7 @@ fn main() {
     let evals = arg(3, 10.0) as usize;
     let seconds = arg(4, 0.0);
     let model = WingModel::new(&Bird::pigeon(), resolution).unwrap();
-    let kin = table4_kinematics();
+    let kin = Kinematics::TABLE_4;
     let cond = FlightCondition::level(12.1);
     let options = EvalOptions::default();
     let mut passes = 0;

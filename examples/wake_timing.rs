@@ -12,7 +12,7 @@
 //! K = 8, f_w = 20, N_t = 400, 3 beats: 960 markers at the end.
 
 use std::time::Instant;
-use wingbeat::cli::bench::table4_kinematics;
+use wingbeat::model::Kinematics;
 use wingbeat::model::{Bird, FlightCondition};
 use wingbeat::wake::biot_savart::{induced_velocities, Sources};
 use wingbeat::wake::{simulate, CoreModel, VortexKernel, Wake, WakeSettings};
@@ -21,7 +21,7 @@ fn timed(settings: &WakeSettings) -> (f64, Wake) {
     let t = Instant::now();
     let wake = simulate(
         &Bird::pigeon(),
-        &table4_kinematics(),
+        &Kinematics::TABLE_4,
         &FlightCondition::level(12.1),
         settings,
         &|_, _| {},

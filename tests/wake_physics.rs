@@ -3,7 +3,6 @@
 
 mod wake_support;
 
-use wingbeat::cli::bench::table4_kinematics;
 use wingbeat::export::wake::{fields_csv, fields_vtk, markers_csv, wake_json, wake_vtk};
 use wingbeat::model::geometry::{PathFrame, WingGeometry};
 use wingbeat::model::*;
@@ -28,7 +27,7 @@ fn left(w: &Wake) -> impl Iterator<Item = &Marker> {
 fn default_settings_give_960_markers_and_a_converged_rms_geometry() {
     // docs/model.md#wake defaults for the Table 4 pigeon: 2 × 8 × 20 × 3 markers, and
     // the thesis's convergence criterion (< 1 % change after three beats).
-    let w = run(&table4_kinematics(), &cruise(), &WakeSettings::default());
+    let w = run(&Kinematics::TABLE_4, &cruise(), &WakeSettings::default());
     assert_eq!(w.markers.len(), 960);
     assert_eq!(w.settings.steps, 1200);
     assert!(w.model.converged);
@@ -53,7 +52,7 @@ fn default_settings_give_960_markers_and_a_converged_rms_geometry() {
 fn markers_leave_the_control_points_and_convect_with_the_stream_without_lift() {
     // Inertia-only: no aerodynamic loads, zero circulation, no induction; the
     // markers then sit exactly where the stream carried them from the wing.
-    let kin = table4_kinematics();
+    let kin = Kinematics::TABLE_4;
     let s = WakeSettings {
         variant: Some(Variant::InertiaOnly),
         ..small()
@@ -87,7 +86,7 @@ fn markers_leave_the_control_points_and_convect_with_the_stream_without_lift() {
 
 #[test]
 fn right_wing_is_the_mirror_of_the_left() {
-    let w = run(&table4_kinematics(), &cruise(), &small());
+    let w = run(&Kinematics::TABLE_4, &cruise(), &small());
     let n = w.markers.len() / 2;
     for (l, r) in w.markers[..n].iter().zip(&w.markers[n..]) {
         assert_eq!(l.wing, Wing::Left);
@@ -104,7 +103,7 @@ fn shed_circulation_of_a_periodic_beat_sums_to_zero() {
         shed_vorticity: ShedVorticity::Lattice,
         ..small()
     };
-    let w = run(&table4_kinematics(), &cruise(), &s);
+    let w = run(&Kinematics::TABLE_4, &cruise(), &s);
     assert!(!w.shed.is_empty());
     for wing in [Wing::Left, Wing::Right] {
         for beat in 0..3 {
@@ -139,7 +138,7 @@ fn release_while_extended_releases_only_at_mid_downstroke() {
         releases_per_beat: 20,
         ..small()
     };
-    let kin = table4_kinematics();
+    let kin = Kinematics::TABLE_4;
     let w = run(&kin, &cruise(), &s);
     // e > 0.999 only within ~±2° of mid-downstroke for E = 0.37: one release
     // (phase 0.25) per beat, each its own segment.
@@ -352,7 +351,7 @@ fn field_vorticity_over_a_plane_equals_the_circulation_crossing_it() {
 
 #[test]
 fn simulation_is_bit_identical_for_any_thread_count() {
-    let kin = table4_kinematics();
+    let kin = Kinematics::TABLE_4;
     let s = WakeSettings {
         shed_vorticity: ShedVorticity::Lattice,
         ..small()
@@ -380,7 +379,7 @@ fn blow_up_is_an_error_with_the_step_and_the_marker() {
         blow_up_factor: 1e-3,
         ..small()
     };
-    match simulate(&pigeon(), &table4_kinematics(), &cruise(), &s, &|_, _| {}) {
+    match simulate(&pigeon(), &Kinematics::TABLE_4, &cruise(), &s, &|_, _| {}) {
         Err(WakeError::BlowUp {
             step,
             marker,
@@ -399,7 +398,7 @@ fn blow_up_is_an_error_with_the_step_and_the_marker() {
         kernel: VortexKernel::Point,
         ..WakeSettings::default()
     };
-    let r = simulate(&pigeon(), &table4_kinematics(), &cruise(), &s, &|_, _| {});
+    let r = simulate(&pigeon(), &Kinematics::TABLE_4, &cruise(), &s, &|_, _| {});
     assert!(
         matches!(r, Err(WakeError::BlowUp { .. })),
         "{:?}",
@@ -441,7 +440,7 @@ fn bad_settings_are_refused_by_name() {
         "span_fractions",
     ];
     for (s, name) in cases.iter().zip(names) {
-        let e = simulate(&pigeon(), &table4_kinematics(), &cruise(), s, &|_, _| {}).unwrap_err();
+        let e = simulate(&pigeon(), &Kinematics::TABLE_4, &cruise(), s, &|_, _| {}).unwrap_err();
         assert!(e.to_string().contains(name), "{e}");
     }
     let g = glide_case(&pigeon(), 0.6, None).unwrap();
@@ -463,7 +462,7 @@ fn progress_is_reported_every_step() {
     let s = small();
     simulate(
         &pigeon(),
-        &table4_kinematics(),
+        &Kinematics::TABLE_4,
         &cruise(),
         &s,
         &|n, total| {
@@ -504,7 +503,7 @@ fn exports_are_consistent() {
         shed_vorticity: ShedVorticity::Lattice,
         ..small()
     };
-    let w = run(&table4_kinematics(), &cruise(), &s);
+    let w = run(&Kinematics::TABLE_4, &cruise(), &s);
     let csv = markers_csv(&w.markers);
     assert_eq!(csv.lines().count(), w.markers.len() + 1);
     let json = wake_json(&w).unwrap();

@@ -3,7 +3,7 @@
 //! frames are the wake as it grows; its size stays within the documented
 //! bound.
 
-use wingbeat::cli::bench::table4_kinematics;
+use wingbeat::model::Kinematics;
 use wingbeat::model::*;
 use wingbeat::wake::*;
 
@@ -15,7 +15,7 @@ use wake_support::{cruise, small};
 fn run_series(s: &WakeSettings) -> (Wake, WakeSeries) {
     simulate_series(
         &Bird::pigeon(),
-        &table4_kinematics(),
+        &Kinematics::TABLE_4,
         &cruise(),
         s,
         &|_, _| {},
@@ -57,7 +57,7 @@ const SMALL_WAKE_DIGEST: u64 = 0x6596_4db3_a436_9b11;
 fn recording_the_series_leaves_the_wake_bit_identical() {
     let w = simulate(
         &Bird::pigeon(),
-        &table4_kinematics(),
+        &Kinematics::TABLE_4,
         &cruise(),
         &small(),
         &|_, _| {},
@@ -72,7 +72,7 @@ fn recording_the_series_leaves_the_wake_bit_identical() {
 fn the_series_has_a_frame_every_release_period_ending_at_the_final_wake() {
     let (w, series) = run_series(&small());
     // 30 releases (every 8 steps of 1/(80 f)) and the end: 31 frames.
-    let period = 1.0 / table4_kinematics().frequency_hz;
+    let period = 1.0 / Kinematics::TABLE_4.frequency_hz;
     assert_eq!(series.every_steps, 8);
     assert!((series.interval_s - period / 10.0).abs() < 1e-15);
     assert_eq!(series.frames.len(), 31);

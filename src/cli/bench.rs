@@ -53,18 +53,6 @@ pub struct BenchArgs {
     pub only: Vec<String>,
 }
 
-/// Thesis Table 4 minimum-power kinematics, the benchmark workload.
-pub fn table4_kinematics() -> Kinematics {
-    Kinematics {
-        frequency_hz: 9.15,
-        elevation_deg: 55.0,
-        pronation_deg: 17.2,
-        stroke_plane_deg: -15.5,
-        extension: 0.37,
-        downstroke_ratio: 0.5,
-    }
-}
-
 /// Run `wingbeat bench`.
 pub fn run(args: &BenchArgs) -> CliResult {
     if !(args.seconds.is_finite() && (0.1..=600.0).contains(&args.seconds)) {
@@ -85,7 +73,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
 fn bench_eval(args: &BenchArgs) -> CliResult {
     let model = WingModel::new(&Bird::pigeon(), Resolution::default())
         .map_err(|e| CliError::Failure(e.to_string()))?;
-    let kin = table4_kinematics();
+    let kin = Kinematics::TABLE_4;
     let cond = FlightCondition::level(12.1);
     let options = EvalOptions::default();
     let once = || {
@@ -229,7 +217,7 @@ fn bench_optimise(args: &BenchArgs) -> CliResult {
 fn bench_wake(args: &BenchArgs) -> CliResult {
     let spec = crate::preset::wake::load("wake-min-power-cruise")?;
     let bird = Bird::pigeon();
-    let kin = table4_kinematics();
+    let kin = Kinematics::TABLE_4;
     let cond = FlightCondition::level(12.1);
     let t = Instant::now();
     let case = spec
