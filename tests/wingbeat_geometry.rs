@@ -74,14 +74,7 @@ fn extended_wrist_path_is_an_arc_of_radius_w() {
 #[test]
 fn retracted_upstroke_brings_the_tip_inside_l() {
     let (bird, g) = pigeon();
-    let k = Kinematics {
-        frequency_hz: 9.15,
-        elevation_deg: 55.0,
-        pronation_deg: 17.2,
-        stroke_plane_deg: -15.5,
-        extension: 0.37,
-        downstroke_ratio: 0.5,
-    };
+    let k = Kinematics::TABLE_4;
     let l = bird.wing_length_m;
     let paths = g.paths(&k, 400, PathFrame::Body);
     for s in &paths {
