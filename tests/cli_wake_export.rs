@@ -138,13 +138,7 @@ print(len(m.points), kinds.get("vertex", 0), kinds.get("line", 0), kinds.get("qu
         );
     }
     if readers::python_reader("pyvista") {
-        let script = r#"
-import sys, pyvista as pv
-for f in sys.argv[1:]:
-    m = pv.read(f)
-    print(m.n_points, round(float(m.point_data["circulation_m2_s"].max()), 12))
-"#;
-        let lines = readers::run_python("pyvista", script, &[&vtp, &vtu, &legacy]);
+        let lines = readers::pyvista_points_and_max("circulation_m2_s", 12, &[&vtp, &vtu, &legacy]);
         assert!(lines.iter().all(|l| l == &lines[0]), "{lines:?}");
         assert!(lines[0].starts_with(&format!("{MARKERS} ")));
     }

@@ -309,13 +309,7 @@ for f in sys.argv[1:]:
         assert_eq!(lines[3], "202 200 downstroke,phase point");
     }
     if readers::python_reader("pyvista") {
-        let script = r#"
-import sys, pyvista as pv
-for f in sys.argv[1:]:
-    m = pv.read(f)
-    print(m.n_points, round(float(m.point_data["phase"].max()), 6))
-"#;
-        let lines = readers::run_python("pyvista", script, &[postures_vtp, paths_vtp]);
+        let lines = readers::pyvista_points_and_max("phase", 6, &[postures_vtp, paths_vtp]);
         assert_eq!(
             lines,
             [

@@ -66,3 +66,17 @@ for schema_path, doc_path in zip(args[0::2], args[1::2]):
     print("ok" if not errors else "bad", doc_path)
 sys.exit(1 if bad else 0)
 "#;
+
+/// For each of `files`, as PyVista reads it: `N_POINTS MAX`, the largest
+/// value of the point array `array` rounded to `digits` decimals.
+pub fn pyvista_points_and_max(array: &str, digits: u32, files: &[&Path]) -> Vec<String> {
+    let script = format!(
+        r#"
+import sys, pyvista as pv
+for f in sys.argv[1:]:
+    m = pv.read(f)
+    print(m.n_points, round(float(m.point_data["{array}"].max()), {digits}))
+"#
+    );
+    run_python("pyvista", &script, files)
+}
