@@ -339,3 +339,68 @@ fn a_wake_session_is_browsed_in_a_real_terminal() {
     });
     assert!(!t.alternate_screen(), "the alternate screen was left");
 }
+
+/// Issue 18, item 9: after a lone bracketed-paste start (`ESC [ 2 0 0 ~`)
+/// the workbench ignored every key, `q` included, until a paste end came.
+/// Now an unfinished paste times out (`tui::input::PASTE_TIMEOUT`, 1 s):
+/// the stray marker is dropped with a note in the status bar and the keys
+/// typed after it act as keys. Escape, F1, Tab, Shift-Tab and a resize
+/// still work through the workbench's own input reader.
+#[test]
+fn a_lone_paste_start_froze_every_key() {
+    if !tmux_available() {
+        return;
+    }
+    let home = tempfile::tempdir().unwrap();
+    let t = Tmux::start("paste", home.path());
+    t.text(&format!("{BIN}; echo \"exit=$?\""));
+    t.keys(&["Enter"]);
+    t.wait_for("the workbench", Duration::from_secs(20), |s| {
+        s.contains("wingbeat │") && s.contains("Presets")
+    });
+    let paste_start = [
+        "send-keys",
+        "-t",
+        "main",
+        "-H",
+        "1b",
+        "5b",
+        "32",
+        "30",
+        "30",
+        "7e",
+    ];
+    // A lone start, then F1: help opens once the paste has timed out.
+    t.tmux(&paste_start);
+    t.keys(&["F1"]);
+    t.wait_for("help after the timeout", Duration::from_secs(10), |s| {
+        s.contains("quit from anywhere")
+    });
+    t.keys(&["Escape"]);
+    t.wait_for("the note and help closed", Duration::from_secs(10), |s| {
+        s.contains("unfinished paste") && !s.contains("quit from anywhere")
+    });
+    // Tab and Shift-Tab still move between the tabs.
+    t.keys(&["Tab"]);
+    t.wait_for("the Jobs tab", Duration::from_secs(10), |s| {
+        s.contains("no jobs")
+    });
+    t.keys(&["BTab"]);
+    t.wait_for("the Presets tab again", Duration::from_secs(10), |s| {
+        s.contains("min-power-cruise")
+    });
+    // A resize (SIGWINCH, no longer crossterm's) redraws at the new width:
+    // the key hints, right-aligned at column 100 before, are back in view.
+    t.tmux(&["resize-window", "-t", "main", "-x", "72", "-y", "24"]);
+    t.wait_for("a redraw at 72 columns", Duration::from_secs(10), |s| {
+        s.lines()
+            .any(|l| l.contains("q quit") && l.chars().count() <= 72)
+    });
+    // The probe of the issue: a lone start, then `q`, quits.
+    t.tmux(&paste_start);
+    t.keys(&["q"]);
+    t.wait_for("the shell after q", Duration::from_secs(10), |s| {
+        s.contains("exit=0")
+    });
+    assert!(!t.alternate_screen(), "the alternate screen was left");
+}

@@ -136,6 +136,15 @@ impl App {
         self.message = Some((text.into(), kind));
     }
 
+    /// A paste start came without its end ([`super::input::Input::UnfinishedPaste`]).
+    pub fn on_unfinished_paste(&mut self) {
+        let secs = super::input::PASTE_TIMEOUT.as_secs_f64();
+        self.say(
+            format!("ignored an unfinished paste (no end within {secs} s); keys after it count"),
+            MessageKind::Info,
+        );
+    }
+
     /// Takes the effects queued since the last call.
     pub fn take_effects(&mut self) -> Vec<Effect> {
         std::mem::take(&mut self.effects)

@@ -1,5 +1,5 @@
 //! The events the loop waits for, and the threads that produce them: key
-//! input, ticks (disk polls about once a second while a job runs, animation
+//! input (the workbench's own reader, [`super::input`]), ticks (disk polls about once a second while a job runs, animation
 //! frames while the wingbeat plays; none otherwise) and a
 //! cheap watch of the sessions root for jobs started from other terminals.
 
@@ -10,9 +10,10 @@ use std::sync::Arc;
 use std::thread::{self, Thread};
 use std::time::{Duration, SystemTime};
 
-use crossterm::event::{self as ct, KeyEvent};
+use crossterm::event::KeyEvent;
 
 use super::app::JobEvent;
+use super::input::{self, Input};
 
 /// Disk poll interval while a job runs.
 pub const TICK: Duration = Duration::from_secs(1);
@@ -24,8 +25,11 @@ pub const ROOT_WATCH: Duration = Duration::from_secs(5);
 pub enum Event {
     /// A key press.
     Key(KeyEvent),
-    /// The terminal was resized.
+    /// The terminal was resized (`SIGWINCH`).
     Resize,
+    /// A paste start came without its end and was dropped
+    /// ([`Input::UnfinishedPaste`]).
+    UnfinishedPaste,
     /// Time to poll running jobs.
     Tick,
     /// A session directory appeared or vanished.
@@ -38,20 +42,21 @@ pub enum Event {
     InputClosed,
 }
 
-/// Reads terminal input on its own thread (blocking, no polling).
+/// Reads terminal input (standard input, a terminal in raw mode) on its
+/// own thread, blocking between keys ([`input::read_terminal`]).
 pub fn spawn_input(tx: Sender<Event>) {
     let _ = thread::Builder::new()
         .name("wingbeat-input".into())
-        .spawn(move || loop {
-            let ev = match ct::read() {
-                Ok(ct::Event::Key(k)) => Event::Key(k),
-                Ok(ct::Event::Resize(..)) => Event::Resize,
-                Ok(_) => continue,
-                Err(_) => Event::InputClosed,
-            };
-            let closed = ev == Event::InputClosed;
-            if tx.send(ev).is_err() || closed {
-                return;
+        .spawn(move || {
+            let delivered = input::read_terminal(libc::STDIN_FILENO, |got| {
+                let ev = match got {
+                    Input::Key(k) => Event::Key(k),
+                    Input::UnfinishedPaste => Event::UnfinishedPaste,
+                };
+                tx.send(ev).is_ok()
+            });
+            if delivered.is_err() {
+                let _ = tx.send(Event::InputClosed);
             }
         });
 }

@@ -19,6 +19,7 @@
 //! | [`screens`] | Presets, launch form, Jobs, Sessions, results views, export |
 //! | [`ui`] | frame layout, tab bar, status bar, overlays, "terminal too small" |
 //! | [`event`] | input thread, job-poll ticks, sessions-root watch |
+//! | [`input`] | the terminal input reader: keys decoded, an unfinished paste timed out |
 //! | [`runtime`] | the event loop, starting `wingbeat` processes ([`crate::job::launch`]) |
 //! | [`terminal`] / [`signals`] | terminal restore on exit, panic, SIGTERM, SIGHUP |
 //! | [`theme`] / [`fmt`] | 16-colour styles (`NO_COLOR`), text formatting |
@@ -41,6 +42,7 @@ pub mod effect;
 pub mod event;
 pub mod fmt;
 pub mod gauge;
+pub mod input;
 pub mod keys;
 pub mod overlay;
 pub mod runtime;

@@ -75,6 +75,10 @@ fn handle(app: &mut App, ev: Event) -> bool {
     match ev {
         Event::Key(k) => app.handle_key(k),
         Event::Resize => true,
+        Event::UnfinishedPaste => {
+            app.on_unfinished_paste();
+            true
+        }
         Event::Tick => app.on_tick(),
         Event::RootChanged => app.on_root_changed(),
         Event::Job(j) => app.on_job_event(j),

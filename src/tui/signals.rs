@@ -1,7 +1,9 @@
 //! SIGTERM, SIGHUP and SIGINT while the workbench runs: the handler only
 //! records the signal and writes one byte to a pipe (both async-signal-safe);
 //! a watcher thread turns that byte into an event, so the loop — blocked on
-//! its channel — wakes, restores the terminal and exits.
+//! its channel — wakes, restores the terminal and exits. `SIGWINCH` (the
+//! terminal was resized) goes the same way as [`Event::Resize`], without
+//! being recorded: the loop redraws at the new size.
 
 use std::io;
 use std::sync::atomic::{AtomicI32, Ordering};
@@ -12,11 +14,20 @@ use super::event::Event;
 static PIPE_WRITE: AtomicI32 = AtomicI32::new(-1);
 static RECEIVED: AtomicI32 = AtomicI32::new(0);
 
+/// The byte the handler writes for a signal that ends the workbench.
+const STOP: u8 = 1;
+/// The byte the handler writes for `SIGWINCH`.
+const RESIZED: u8 = 2;
+
 extern "C" fn on_signal(sig: libc::c_int) {
-    RECEIVED.store(sig, Ordering::SeqCst);
+    let byte = if sig == libc::SIGWINCH {
+        RESIZED
+    } else {
+        RECEIVED.store(sig, Ordering::SeqCst);
+        STOP
+    };
     let fd = PIPE_WRITE.load(Ordering::SeqCst);
     if fd >= 0 {
-        let byte = 1u8;
         // SAFETY: write(2) is async-signal-safe; the buffer lives on the stack.
         unsafe {
             libc::write(fd, (&byte as *const u8).cast(), 1);
@@ -33,7 +44,7 @@ pub fn received() -> Option<i32> {
 }
 
 /// Installs the handlers and starts the watcher thread that forwards a
-/// signal to `tx` as [`Event::Signal`].
+/// signal to `tx` as [`Event::Signal`] (or [`Event::Resize`]).
 pub fn install(tx: Sender<Event>) -> io::Result<()> {
     let mut fds = [0 as libc::c_int; 2];
     // SAFETY: `fds` has room for the two descriptors pipe2 writes.
@@ -54,6 +65,7 @@ pub fn install(tx: Sender<Event>) -> io::Result<()> {
         libc::signal(libc::SIGTERM, handler);
         libc::signal(libc::SIGHUP, handler);
         libc::signal(libc::SIGINT, handler);
+        libc::signal(libc::SIGWINCH, handler);
     }
     std::thread::Builder::new()
         .name("wingbeat-signals".into())
@@ -62,8 +74,11 @@ pub fn install(tx: Sender<Event>) -> io::Result<()> {
             // SAFETY: reading one byte into a stack buffer from our pipe.
             let n = unsafe { libc::read(read_fd, (&mut byte as *mut u8).cast(), 1) };
             if n == 1 {
-                let sig = RECEIVED.load(Ordering::SeqCst);
-                if tx.send(Event::Signal(sig)).is_err() {
+                let ev = match byte {
+                    RESIZED => Event::Resize,
+                    _ => Event::Signal(RECEIVED.load(Ordering::SeqCst)),
+                };
+                if tx.send(ev).is_err() {
                     return;
                 }
             } else if n == 0 || io::Error::last_os_error().kind() != io::ErrorKind::Interrupted {
