@@ -369,3 +369,78 @@ fn sessions_failed_on_a_read_only_home() {
     );
     assert!(text.contains("no sessions"), "{text}");
 }
+
+/// Issue 18 item 10: a wake whose memory is far beyond the machine's
+/// (10⁸ releases of 256 points) started and ran until it died. It is
+/// refused before a session exists, naming its settings and the limit.
+#[test]
+fn a_wake_far_beyond_the_machines_memory_started_anyway() {
+    let home = home("hardening", "too-big");
+    let sets = [
+        "wake.control_points=256",
+        "wake.steps_per_beat=100000",
+        "wake.releases_per_beat=100000",
+        "wake.beats=1000",
+    ];
+    let err = failure(
+        &wingbeat(&home, &run_args("wake-min-power-cruise", &sets, &[])),
+        2,
+    );
+    for needle in [
+        "cannot fit in memory",
+        "wake.control_points = 256",
+        "wake.steps_per_beat = 100000",
+        "wake.releases_per_beat = 100000",
+        "wake.beats = 1000",
+        "GiB available (",
+    ] {
+        assert!(err.contains(needle), "{needle:?} in {err}");
+    }
+    assert_eq!(sessions_in(&home), 0, "no session was created");
+}
+
+/// A big but feasible wake (10⁵ steps per beat) says its estimate before
+/// it starts: read from its stderr, then the run is cancelled.
+#[test]
+fn a_big_wake_says_its_estimate_before_it_starts() {
+    use std::io::{BufRead, BufReader};
+    use std::process::{Command, Stdio};
+    let home = home("hardening", "big");
+    let mut child = Command::new(cli_support::bin())
+        .args(run_args(
+            "wake-min-power-cruise",
+            &["wake.steps_per_beat=100000"],
+            &["--json"],
+        ))
+        .env("WINGBEAT_HOME", &home)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stderr = BufReader::new(child.stderr.take().unwrap());
+    let (tx, rx) = std::sync::mpsc::channel();
+    let reader = std::thread::spawn(move || {
+        for line in stderr.lines().map_while(Result::ok) {
+            let _ = tx.send(line);
+        }
+    });
+    let note = loop {
+        match rx.recv_timeout(std::time::Duration::from_secs(120)) {
+            Ok(line) if line.contains("a big run") => break line,
+            Ok(_) => {}
+            Err(e) => {
+                let _ = child.kill();
+                panic!("no estimate on stderr: {e}");
+            }
+        }
+    };
+    // SAFETY: a signal to the child this test started.
+    unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGTERM) };
+    child.wait().unwrap();
+    reader.join().unwrap();
+    assert!(
+        note.contains("vortex-pair evaluations") && note.contains("300000 time steps"),
+        "{note}"
+    );
+    assert!(note.contains("GiB of memory"), "{note}");
+}

@@ -153,6 +153,7 @@ fn job_code(e: &JobError) -> i32 {
         | JobError::UnknownSolution { .. }
         | JobError::NothingToRerun
         | JobError::NoRecord { .. }
+        | JobError::TooBig { .. }
         | JobError::Slurm(_) => BAD_INPUT,
         JobError::WorkerWithoutSession
         | JobError::Wake(_)

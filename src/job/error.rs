@@ -151,6 +151,19 @@ pub enum JobError {
     /// A scan failed or was cancelled.
     #[error(transparent)]
     Scan(StudyError),
+    /// The run's estimated memory does not fit in the machine's
+    /// (docs/reliability.md#work-and-memory).
+    #[error(
+        "this run cannot fit in memory: it needs {estimate}, more than {limit}; the settings that size it: {settings}"
+    )]
+    TooBig {
+        /// The estimate in words.
+        estimate: String,
+        /// The settings that size the run, with their values.
+        settings: String,
+        /// The memory the run may use, and where that figure came from.
+        limit: String,
+    },
     /// A wake could not be simulated.
     #[error("wake: {0}")]
     Wake(crate::wake::WakeError),

@@ -31,6 +31,7 @@
 //! are; `cli::error` maps them all to exit codes.
 
 pub mod control;
+pub mod cost;
 pub mod error;
 pub mod finish;
 pub mod histories;

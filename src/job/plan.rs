@@ -6,6 +6,7 @@
 use std::path::Path;
 
 use super::control::{check_threads, Observer};
+use super::cost::{self, MemoryLimit};
 use super::error::{JobError, Result};
 use super::launch::{detach, Detached};
 use super::record::{self, Origin};
@@ -57,6 +58,8 @@ pub struct Plan {
     pub inputs: Inputs,
     /// What to do.
     pub action: Action,
+    /// A big run's estimated work and memory, announced when it starts.
+    pub estimate: Option<String>,
     threads: Option<usize>,
     request_study: String,
 }
@@ -120,6 +123,7 @@ impl RunRequest {
     pub fn plan(&self) -> Result<Plan> {
         check_threads(self.threads)?;
         let root = session::sessions_root()?;
+        let mut estimate = None;
         let (session, (study, inputs), action) = if self.resume {
             self.plan_resume(&root)?
         } else if self.worker {
@@ -130,7 +134,8 @@ impl RunRequest {
             let (session, _, study, inputs) = reopen(&root, which)?;
             (session, (study, inputs), Action::Run)
         } else {
-            let (session, study) = self.create(&root)?;
+            let (session, study, big) = self.create(&root)?;
+            estimate = big;
             (session, study, self.run_or_detach())
         };
         Ok(Plan {
@@ -138,6 +143,7 @@ impl RunRequest {
             study,
             inputs,
             action,
+            estimate,
             threads: self.threads,
             request_study: self.study.clone(),
         })
@@ -191,7 +197,8 @@ impl RunRequest {
 
     /// A new session for the study built from the preset and overrides,
     /// its inputs recorded in the manifest.
-    fn create(&self, root: &Path) -> Result<(Session, (AnyStudy, Inputs))> {
+    /// Also the estimate of a big run, to announce ([`cost::check`]).
+    fn create(&self, root: &Path) -> Result<(Session, (AnyStudy, Inputs), Option<String>)> {
         let mut sets = self.sets.clone();
         if let Some(from) = &self.from {
             // A bad --from or --solution is refused before a session exists.
@@ -206,6 +213,8 @@ impl RunRequest {
         // Every bird recorded now (a bad bird is a bad-input error before
         // any session exists); the run flies these records.
         let inputs = Inputs::resolve(&self.study, &overrides, &study)?;
+        // Refused before a session exists when it cannot fit in memory.
+        let estimate = cost::check(&study, &inputs, MemoryLimit::of_machine().as_ref())?;
         let (shard, units) = match &self.shard {
             Some(text) => {
                 let (shard, units) = shard::plan(&study, text)?;
@@ -224,7 +233,7 @@ impl RunRequest {
             None => Session::create(root, &new),
         }?;
         record::created(&session, &inputs, self.threads, Origin::default())?;
-        Ok((session, (study, inputs)))
+        Ok((session, (study, inputs), estimate))
     }
 }
 
@@ -255,6 +264,7 @@ impl Plan {
             study,
             inputs,
             action: Action::Run,
+            estimate: None,
             threads,
         })
     }
@@ -262,6 +272,9 @@ impl Plan {
     /// Carries out the plan: the one dispatch to the kind of job.
     pub fn execute(self, observer: &dyn Observer) -> Result<Outcome> {
         let (session, threads) = (&self.session, self.threads);
+        if let Some(estimate) = &self.estimate {
+            observer.note(estimate);
+        }
         match self.action {
             Action::AlreadyFinished => {
                 let shard = session.manifest()?.shard.is_some();

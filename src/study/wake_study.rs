@@ -13,8 +13,11 @@ use super::parse::number;
 use super::results::{Solution, StudyResults, Table};
 use crate::model::named::UnknownName;
 use crate::model::{Bird, FlightCondition, Kinematics};
+use crate::wake::cost::FieldSize;
 use crate::wake::field::{FieldGrid, FieldPlane};
-use crate::wake::{glide_case, simulate_until, Wake, WakeError, WakeSeries, WakeSettings};
+use crate::wake::{
+    glide_case, march_size, simulate_until, Wake, WakeCost, WakeError, WakeSeries, WakeSettings,
+};
 
 /// Where a wake study's wingbeats come from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -239,35 +242,49 @@ impl WakeStudySpec {
         bird: &Bird,
         control: WakeControl,
     ) -> Result<Vec<WakeCase>, WakeError> {
-        let mut cases = Vec::new();
+        self.direct_plans(bird)?
+            .into_iter()
+            .map(|p| {
+                self.case(
+                    p.label,
+                    bird,
+                    &p.kinematics,
+                    &p.condition,
+                    &p.settings,
+                    control,
+                )
+            })
+            .collect()
+    }
+
+    /// What [`Self::direct_cases`] will simulate, case by case (none for an
+    /// optimisation source).
+    fn direct_plans(&self, bird: &Bird) -> Result<Vec<CasePlan>, WakeError> {
+        let mut plans = Vec::new();
         match &self.source {
             WakeSource::Glide { lift_coefficients } => {
                 for &cl in lift_coefficients {
                     let g = glide_case(bird, cl, None)?;
-                    cases.push(self.case(
-                        format!("c_l = {cl}"),
-                        bird,
-                        &g.kinematics,
-                        &g.condition,
-                        &self.settings,
-                        control,
-                    )?);
+                    plans.push(CasePlan {
+                        label: format!("c_l = {cl}"),
+                        kinematics: g.kinematics,
+                        condition: g.condition,
+                        settings: self.settings.clone(),
+                    });
                 }
             }
             WakeSource::Kinematics {
                 kinematics,
                 speed_ms,
             } => {
-                let condition = FlightCondition::level(*speed_ms);
+                let plan = |label: String, settings: WakeSettings| CasePlan {
+                    label,
+                    kinematics: *kinematics,
+                    condition: FlightCondition::level(*speed_ms),
+                    settings,
+                };
                 if self.convergence.is_empty() {
-                    cases.push(self.case(
-                        "wingbeat".into(),
-                        bird,
-                        kinematics,
-                        &condition,
-                        &self.settings,
-                        control,
-                    )?);
+                    plans.push(plan("wingbeat".into(), self.settings.clone()));
                 }
                 for (key, values) in &self.convergence {
                     for &v in values {
@@ -277,21 +294,47 @@ impl WakeStudySpec {
                             value: v,
                             allowed: e.to_string(),
                         })?;
-                        cases.push(self.case(
-                            format!("{key} = {v}"),
-                            bird,
-                            kinematics,
-                            &condition,
-                            &s,
-                            control,
-                        )?);
+                        plans.push(plan(format!("{key} = {v}"), s));
                     }
                 }
             }
             WakeSource::Optimise { .. } => {}
         }
-        Ok(cases)
+        Ok(plans)
     }
+
+    /// The estimated work and peak memory of the study's wakes and field
+    /// planes ([`WakeCost`]), before anything runs. A glide or an explicit
+    /// wingbeat is costed case by case; wingbeats that come from an
+    /// optimisation (or another session) are `flapping_cases` flapping
+    /// marches, whose size does not depend on the wingbeat found.
+    pub fn cost(&self, bird: &Bird, flapping_cases: usize) -> Result<WakeCost, WakeError> {
+        let fields = FieldSize {
+            planes: self.planes_x_m.len() * self.settings.snapshot_phases.len().max(1),
+            nodes_per_side: self.plane_nodes,
+        };
+        let one = |k: &Kinematics, c: &FlightCondition, s: &WakeSettings| {
+            march_size(bird, k, c, s).map(|size| WakeCost::of_case(s, size, fields))
+        };
+        if self.from_session.is_some() || matches!(self.source, WakeSource::Optimise { .. }) {
+            let flapping = Kinematics::TABLE_4;
+            let cost = one(&flapping, &FlightCondition::level(1.0), &self.settings)?;
+            return Ok(cost.times(flapping_cases));
+        }
+        self.direct_plans(bird)?
+            .iter()
+            .try_fold(WakeCost::default(), |sum, p| {
+                Ok(sum.plus(one(&p.kinematics, &p.condition, &p.settings)?))
+            })
+    }
+}
+
+/// One case to simulate: its label, wingbeat, flight and settings.
+struct CasePlan {
+    label: String,
+    kinematics: Kinematics,
+    condition: FlightCondition,
+    settings: WakeSettings,
 }
 
 /// The wingbeat of a stored solution.

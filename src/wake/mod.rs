@@ -61,6 +61,7 @@
 
 pub mod advect;
 pub mod biot_savart;
+pub mod cost;
 pub mod diagnostics;
 pub mod field;
 pub mod series;
@@ -76,13 +77,14 @@ use std::fmt;
 use crate::model::{Bird, FlightCondition, Kinematics, RangeError};
 
 pub use biot_savart::{CoreModel, VortexKernel};
+pub use cost::WakeCost;
 pub use diagnostics::RmsGeometry;
 pub use elements::{Marker, ShedElement, VortexView, WakeSnapshot, Wing};
 pub use field::{FieldGrid, FieldPlane};
 pub use series::{WakeFrame, WakeSeries};
 pub use settings::{GlideTiming, ReleaseLine, ResolvedSettings, ShedVorticity, WakeSettings};
 pub use shedding::CirculationSpeed;
-pub use simulate::{simulate, simulate_series, simulate_until};
+pub use simulate::{march_size, simulate, simulate_series, simulate_until};
 
 use settings::setting;
 

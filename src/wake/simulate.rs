@@ -8,6 +8,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::advect::WakeState;
 use super::biot_savart::{self, CoreModel, Sources};
+use super::cost::MarchSize;
 use super::series::{self, SeriesRecorder, WakeSeries};
 use super::settings::{setting, ReleaseLine, ResolvedSettings, ShedVorticity, WakeSettings};
 use super::shedding::{
@@ -220,10 +221,7 @@ impl<'a> Setup<'a> {
         } else {
             Variant::NoInduced
         });
-        let resolution = Resolution {
-            elements: settings.elements,
-            timesteps: if flapping { settings.steps_per_beat } else { 4 },
-        };
+        let resolution = model_resolution(settings, flapping);
         let eval = WingModel::new(bird, resolution)?.evaluate(
             kinematics,
             condition,
@@ -310,6 +308,43 @@ impl<'a> Setup<'a> {
 
 /// The vortex core: the settings' radius, at least ¼ of the mean chord
 /// (thesis §4.4.2; smaller is refused).
+/// The model's resolution for the wake: `N_t = steps_per_beat` time points
+/// for a flapping wing, four for a steady one.
+fn model_resolution(settings: &WakeSettings, flapping: bool) -> Resolution {
+    Resolution {
+        elements: settings.elements,
+        timesteps: if flapping { settings.steps_per_beat } else { 4 },
+    }
+}
+
+/// The size of the march [`simulate`] would run for these inputs — its
+/// steps, release stride and model time points — without running anything
+/// but the wing's geometry (for [`super::cost::WakeCost`]).
+pub fn march_size(
+    bird: &Bird,
+    kinematics: &Kinematics,
+    condition: &FlightCondition,
+    settings: &WakeSettings,
+) -> Result<MarchSize, WakeError> {
+    settings.validate()?;
+    let resolution = model_resolution(settings, kinematics.frequency_hz > 0.0);
+    let geometry = WingGeometry::new(bird, resolution)?;
+    let core = core_model(settings, &geometry)?;
+    let clock = Clock::new(
+        bird,
+        kinematics,
+        settings,
+        core.radius_m,
+        condition.speed_ms,
+        resolution.timesteps,
+    )?;
+    Ok(MarchSize {
+        steps: clock.steps,
+        release_every: clock.release_every,
+        model_points: resolution.timesteps,
+    })
+}
+
 fn core_model(settings: &WakeSettings, geometry: &WingGeometry) -> Result<CoreModel, WakeError> {
     let min_core = 0.25 * geometry.mean_chord_m();
     let core_radius = settings.core_radius_m.unwrap_or(min_core);
