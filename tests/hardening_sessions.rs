@@ -97,6 +97,51 @@ fn two_resumes_at_once_both_ran() {
     assert_eq!(manifest(&dir)["status"], "finished");
 }
 
+/// Issue 18 item 4, as probed: two `--resume` started together. The
+/// session's checkpoints are removed so the work takes seconds; exactly one
+/// resume runs it, the other is refused (exit 2) naming the holder's pid —
+/// by its lock, or by its heartbeat when it plans after the winner started.
+#[test]
+fn two_resumes_started_together_both_ran() {
+    let home = home("hardening", "resume-race");
+    let (dir, _) = interrupted_session(&home, "s");
+    std::fs::remove_dir_all(dir.join("checkpoints")).unwrap();
+    let session = dir.display().to_string();
+    let start = || {
+        std::process::Command::new(cli_support::bin())
+            .args([
+                "run",
+                "cruise-speed-sweep",
+                "--resume",
+                "--session",
+                &session,
+                "--json",
+            ])
+            .env("WINGBEAT_HOME", &home)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (start(), start());
+    let pids = [a.id(), b.id()];
+    let outs = [a.wait_with_output().unwrap(), b.wait_with_output().unwrap()];
+    let codes: Vec<_> = outs.iter().map(|o| o.status.code()).collect();
+    let ran = codes.iter().position(|c| *c == Some(0));
+    let refused = codes.iter().position(|c| *c == Some(2));
+    let (Some(ran), Some(refused)) = (ran, refused) else {
+        panic!("exit codes {codes:?}: exactly one must run and one be refused");
+    };
+    let err = String::from_utf8_lossy(&outs[refused].stderr);
+    assert!(
+        (err.contains("being worked on") || err.contains("still running"))
+            && err.contains(&format!("pid {}", pids[ran])),
+        "{err}"
+    );
+    assert_eq!(json(&outs[ran])["points"].as_array().unwrap().len(), 3);
+    assert_eq!(manifest(&dir)["status"], "finished");
+}
+
 #[test]
 fn half_written_temp_files_stayed_in_the_session() {
     let home = home("hardening", "sweep");
