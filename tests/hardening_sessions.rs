@@ -27,19 +27,22 @@ fn run_in(home: &Path, dir: &Path, extra: &[&str]) -> Output {
     wingbeat(home, &args)
 }
 
-fn resume(home: &Path, dir: &Path) -> Output {
+fn resume_args(dir: &Path) -> Vec<String> {
     let session = dir.display().to_string();
-    wingbeat(
-        home,
-        &[
-            "run",
-            "cruise-speed-sweep",
-            "--resume",
-            "--session",
-            &session,
-            "--json",
-        ],
-    )
+    [
+        "run",
+        "cruise-speed-sweep",
+        "--resume",
+        "--session",
+        &session,
+        "--json",
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+fn resume(home: &Path, dir: &Path) -> Output {
+    wingbeat(home, &resume_args(dir))
 }
 
 /// A pid no process has (a child that has been reaped).
@@ -106,17 +109,9 @@ fn two_resumes_started_together_both_ran() {
     let home = home("hardening", "resume-race");
     let (dir, _) = interrupted_session(&home, "s");
     std::fs::remove_dir_all(dir.join("checkpoints")).unwrap();
-    let session = dir.display().to_string();
     let start = || {
         std::process::Command::new(cli_support::bin())
-            .args([
-                "run",
-                "cruise-speed-sweep",
-                "--resume",
-                "--session",
-                &session,
-                "--json",
-            ])
+            .args(resume_args(&dir))
             .env("WINGBEAT_HOME", &home)
             .stdout(std::process::Stdio::piped())
             .stderr(std::process::Stdio::piped())
