@@ -1,5 +1,5 @@
 //! The command line a user who never opens the workbench lives in (issue
-//! 14): shell completions and manual pages, `run STUDY --list-keys` (and
+//! 14): shell completions (real bash, and the zsh/fish protocol) and manual pages, `run STUDY --list-keys` (and
 //! the README's key table, which must match it), `wingbeat cancel` and
 //! `wingbeat rm`, and one exit code (2) for a missing session in every
 //! command.
@@ -22,45 +22,136 @@ fn stdout(out: &std::process::Output) -> String {
     String::from_utf8(out.stdout.clone()).unwrap()
 }
 
-#[test]
-fn completions_load_in_bash_and_exist_for_every_shell() {
-    let h = home("cli-manage", "completions");
+/// What the bash completion offers for `words` (the last one is being
+/// completed): the registration script sourced in a real `bash`, its
+/// completion function called as bash calls it on TAB.
+fn bash_completes(h: &Path, words: &[&str]) -> Vec<String> {
     let script = h.join("wingbeat.bash");
-    std::fs::write(&script, stdout(&wingbeat(&h, &["completions", "bash"]))).unwrap();
-    // bash accepts the script and registers a completion for wingbeat.
+    std::fs::write(&script, stdout(&wingbeat(h, &["completions", "bash"]))).unwrap();
+    let quoted: Vec<String> = words.iter().map(|w| format!("'{w}'")).collect();
     let out = Command::new("bash")
         .arg("-c")
         .arg(format!(
-            "source {} && complete -p wingbeat",
-            script.display()
+            "source {script} && complete -p wingbeat >&2 && \
+             COMP_WORDS=({words}) && COMP_CWORD=$(( ${{#COMP_WORDS[@]}} - 1 )) && \
+             _clap_complete_wingbeat wingbeat \"${{COMP_WORDS[COMP_CWORD]}}\" && \
+             printf '%s\\n' \"${{COMPREPLY[@]}}\"",
+            script = script.display(),
+            words = quoted.join(" ")
         ))
+        .env("WINGBEAT_HOME", h)
         .output()
         .unwrap();
-    let registered = String::from_utf8_lossy(&out.stdout);
+    let registered = String::from_utf8_lossy(&out.stderr);
     assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        out.status.success() && registered.contains("-F _clap_complete_wingbeat wingbeat"),
+        "{registered}"
     );
-    assert!(registered.contains("wingbeat"), "{registered}");
-    let text = std::fs::read_to_string(&script).unwrap();
-    for sub in [
-        "presets",
-        "run",
-        "cancel",
-        "rm",
-        "slurm",
-        "--list-keys",
-        "--sbatch-arg",
-    ] {
-        assert!(text.contains(sub), "bash completion lacks {sub}");
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter(|l| !l.is_empty())
+        .map(str::to_string)
+        .collect()
+}
+
+/// What `COMPLETE=SHELL wingbeat -- WORDS…` answers (the protocol the zsh
+/// and fish scripts speak), one candidate a line, without the help.
+fn protocol_completes(h: &Path, shell: &str, words: &[&str]) -> Vec<String> {
+    let mut cmd = Command::new(cli_support::bin());
+    cmd.arg("--")
+        .args(words)
+        .env("WINGBEAT_HOME", h)
+        .env("COMPLETE", shell);
+    if shell == "zsh" {
+        cmd.env("_CLAP_COMPLETE_INDEX", (words.len() - 1).to_string())
+            .env("_CLAP_IFS", "\n");
     }
-    for shell in ["zsh", "fish", "elvish", "powershell"] {
-        let text = stdout(&wingbeat(&h, &["completions", shell]));
-        assert!(
-            text.contains("cancel") && text.contains("presets"),
-            "{shell}"
+    let out = stdout(&cmd.output().unwrap());
+    let help = if shell == "zsh" { ':' } else { '\t' };
+    out.lines()
+        .filter(|l| !l.is_empty())
+        .map(|l| l.split(help).next().unwrap().replace("\\:", ":"))
+        .collect()
+}
+
+#[test]
+fn completions_offer_the_studys_set_keys_studies_sessions_and_birds() {
+    let h = home("cli-manage", "completions");
+    // The --set keys of the study on the line: the --list-keys list.
+    let keys = bash_completes(
+        &h,
+        &["wingbeat", "run", "min-power-cruise", "--set", "mesh."],
+    );
+    assert_eq!(keys, ["mesh.points_per_variable="]);
+    let scan_keys: BTreeSet<String> = listed_keys(&h, "pronation-scan")
+        .iter()
+        .map(|r| format!("{}=", r["key"].as_str().unwrap()))
+        .collect();
+    let offered = bash_completes(
+        &h,
+        &[
+            "wingbeat",
+            "run",
+            "--bird",
+            "hummingbird",
+            "pronation-scan",
+            "--set",
+            "",
+        ],
+    );
+    assert_eq!(offered.iter().cloned().collect::<BTreeSet<_>>(), scan_keys);
+    // After an earlier --set, and for slurm.
+    let later = bash_completes(
+        &h,
+        &[
+            "wingbeat",
+            "slurm",
+            "cruise-speed-sweep",
+            "--shards",
+            "2",
+            "--set",
+            "speeds=4:8:4",
+            "--set",
+            "resolution.t",
+        ],
+    );
+    assert_eq!(later, ["resolution.timesteps="]);
+    // Studies of every kind after run.
+    let studies = bash_completes(&h, &["wingbeat", "run", "wake-"]);
+    assert!(studies.contains(&"wake-glide".to_string()), "{studies:?}");
+    assert!(bash_completes(&h, &["wingbeat", "run", "pronation"]) == ["pronation-scan"]);
+    // Birds after --bird.
+    let birds = bash_completes(&h, &["wingbeat", "eval", "--bird", "pig"]);
+    assert_eq!(birds, ["pigeon"]);
+    // Session ids after show, export, plot, cancel, rm.
+    stdout(&wingbeat(&h, &["run", "twist"]));
+    let listed = json(&wingbeat(&h, &["sessions", "--json"]));
+    let id = listed["sessions"][0]["id"].as_str().unwrap().to_string();
+    for command in ["show", "export", "plot", "cancel", "rm"] {
+        let offered = bash_completes(&h, &["wingbeat", command, "2"]);
+        assert_eq!(offered, [id.as_str()], "{command}");
+    }
+    // zsh and fish: the same answers through the COMPLETE protocol.
+    for shell in ["zsh", "fish"] {
+        let keys = protocol_completes(
+            &h,
+            shell,
+            &["wingbeat", "run", "min-power-cruise", "--set", "mesh."],
         );
+        assert_eq!(keys, ["mesh.points_per_variable="], "{shell}");
+        let sessions = protocol_completes(&h, shell, &["wingbeat", "show", "2"]);
+        assert_eq!(sessions, [id.as_str()], "{shell}");
+    }
+    // Every shell's script registers the callback; it is what
+    // `COMPLETE=SHELL wingbeat` prints.
+    for shell in ["bash", "zsh", "fish", "elvish", "powershell"] {
+        let script = stdout(&wingbeat(&h, &["completions", shell]));
+        let out = Command::new(cli_support::bin())
+            .env("COMPLETE", shell)
+            .output()
+            .unwrap();
+        assert_eq!(script, stdout(&out), "{shell}");
+        assert!(script.contains("COMPLETE"), "{shell}: {script}");
     }
     let err = failure(&wingbeat(&h, &["completions", "tcsh"]), 2);
     assert!(err.contains("tcsh"), "{err}");

@@ -1,6 +1,7 @@
 //! `wingbeat eval`: one inverse dynamic evaluation (docs/formats.md#eval-json).
 
 use clap::Args;
+use clap_complete::ArgValueCompleter;
 use schemars::JsonSchema;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -23,7 +24,7 @@ use crate::session::now_rfc3339;
 #[derive(Debug, Args)]
 pub struct EvalArgs {
     /// Bird: a built-in preset name, a TOML file, or `mass:KG` for an allometric bird.
-    #[arg(long, default_value = "pigeon")]
+    #[arg(long, default_value = "pigeon", add = ArgValueCompleter::new(super::complete::birds))]
     pub bird: String,
     /// Flight speed V∞ (m/s), 0–100.
     #[arg(long, allow_negative_numbers = true)]

@@ -4,6 +4,7 @@
 //! ([`crate::job::histories::stored_or_replayed`]).
 
 use clap::Args;
+use clap_complete::ArgValueCompleter;
 use std::path::{Path, PathBuf};
 
 use super::error::{CliError, CliResult};
@@ -18,6 +19,7 @@ use crate::study::results::StudyResults;
 #[derive(Debug, Args)]
 pub struct ExportArgs {
     /// Session: path, id or unique id prefix.
+    #[arg(add = ArgValueCompleter::new(super::complete::sessions))]
     pub session: String,
     /// What to export.
     #[arg(long, value_enum)]

@@ -10,6 +10,7 @@
 //! which cancels it first.
 
 use clap::Args;
+use clap_complete::ArgValueCompleter;
 use std::io::{BufRead, IsTerminal};
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -21,7 +22,7 @@ use crate::session::{self, job_process_alive, on_another_host, Session};
 #[derive(Debug, Args)]
 pub struct CancelArgs {
     /// Sessions: path, id or unique id prefix.
-    #[arg(required = true)]
+    #[arg(required = true, add = ArgValueCompleter::new(super::complete::sessions))]
     pub sessions: Vec<String>,
     /// Seconds to wait for each worker to stop, 1–3600.
     #[arg(long, default_value_t = 60)]
@@ -32,7 +33,7 @@ pub struct CancelArgs {
 #[derive(Debug, Args)]
 pub struct RmArgs {
     /// Sessions: path, id or unique id prefix.
-    #[arg(required = true)]
+    #[arg(required = true, add = ArgValueCompleter::new(super::complete::sessions))]
     pub sessions: Vec<String>,
     /// Delete without asking.
     #[arg(long, short = 'y')]

@@ -1,7 +1,7 @@
 //! `wingbeat completions SHELL` and `wingbeat man [--out DIR]`: shell
-//! completions (clap_complete) and manual pages (clap_mangen), both made
-//! from the one definition of the command line ([`super::Cli`]), so they
-//! cannot drift from it.
+//! completions (clap_complete's dynamic completion, [`super::complete`])
+//! and manual pages (clap_mangen), both made from the one definition of the
+//! command line ([`super::Cli`]), so they cannot drift from it.
 
 use clap::{Args, CommandFactory};
 use clap_complete::Shell;
@@ -22,12 +22,10 @@ pub struct ManArgs {
     pub force: bool,
 }
 
-/// Run `wingbeat completions SHELL`: the completion script on standard output.
+/// Run `wingbeat completions SHELL`: the script that registers the
+/// completions (`super::complete`) on standard output.
 pub fn completions(shell: Shell) -> CliResult {
-    let mut cmd = super::Cli::command();
-    let mut bytes = Vec::new();
-    clap_complete::generate(shell, &mut cmd, "wingbeat", &mut bytes);
-    print_text(&String::from_utf8_lossy(&bytes))
+    print_text(&super::complete::registration(shell)?)
 }
 
 /// Every page: `wingbeat` and each visible subcommand, with its file name.

@@ -3,6 +3,7 @@
 //! and what is refused, is the run layer's ([`crate::job::merge`]).
 
 use clap::Args;
+use clap_complete::ArgValueCompleter;
 
 use super::error::CliResult;
 use super::progress::StderrObserver;
@@ -15,7 +16,7 @@ pub struct MergeArgs {
     /// Directory of the merged session (created; must not exist or be empty).
     pub out: String,
     /// The shard sessions to merge (paths or ids), in any order.
-    #[arg(required = true, value_name = "SHARD")]
+    #[arg(required = true, value_name = "SHARD", add = ArgValueCompleter::new(super::complete::sessions))]
     pub shards: Vec<String>,
     /// Merge even if search units are missing: use the units the shards
     /// have, compute none of the others, and mark the session partial.

@@ -17,6 +17,7 @@ macro_rules! note {
 }
 
 pub mod bench;
+pub mod complete;
 pub mod error;
 pub mod eval;
 pub mod export;
@@ -38,6 +39,7 @@ pub mod tables;
 pub mod validation;
 
 use clap::{Parser, Subcommand};
+use clap_complete::ArgValueCompleter;
 
 pub use error::{CliError, CliResult};
 
@@ -85,6 +87,7 @@ pub enum Command {
     /// Show one session: status, progress and results.
     Show {
         /// Session: path, id or unique id prefix.
+        #[arg(add = ArgValueCompleter::new(complete::sessions))]
         session: String,
         /// Print one JSON document.
         #[arg(long)]
@@ -103,7 +106,8 @@ pub enum Command {
     Cancel(manage::CancelArgs),
     /// Delete sessions (asks first unless --yes; refuses a running one unless --force).
     Rm(manage::RmArgs),
-    /// Print a shell completion script: `wingbeat completions bash > ~/.local/share/bash-completion/completions/wingbeat`.
+    /// Print the script that registers wingbeat's completions in a shell:
+    /// `source <(wingbeat completions bash)` (README: Shell completion).
     Completions {
         /// The shell.
         #[arg(value_enum)]
@@ -130,6 +134,7 @@ pub enum Start {
 
 /// Parses the command line and runs any command but the workbench.
 pub fn main() -> Start {
+    complete::answer_if_asked();
     let cli = Cli::parse();
     let result = match &cli.command {
         None | Some(Command::Tui) => return Start::Workbench,

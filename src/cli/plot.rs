@@ -5,6 +5,7 @@
 //! ([`crate::job::histories::stored_or_replayed`]).
 
 use clap::Args;
+use clap_complete::ArgValueCompleter;
 use std::path::PathBuf;
 
 use super::error::{CliError, CliResult};
@@ -18,6 +19,7 @@ use crate::job::histories::stored_or_replayed;
 #[derive(Debug, Args)]
 pub struct PlotArgs {
     /// Session: path, id or unique id prefix.
+    #[arg(add = ArgValueCompleter::new(super::complete::sessions))]
     pub session: String,
     /// Which figure.
     #[arg(long, value_enum)]

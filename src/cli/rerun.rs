@@ -3,6 +3,7 @@
 //! ([`crate::job::rerun`]); this prints the report.
 
 use clap::Args;
+use clap_complete::ArgValueCompleter;
 use schemars::JsonSchema;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -22,6 +23,7 @@ pub const RERUN_SCHEMA_VERSION: u32 = 1;
 pub struct RerunArgs {
     /// Where the record is: a session (path or id), a results.json, a JSON
     /// export, or an export file (CSV, VTK) or its .meta.json sidecar.
+    #[arg(add = ArgValueCompleter::new(super::complete::sessions))]
     pub source: String,
     /// Directory of the new session (default: a new session in the sessions directory).
     #[arg(long)]

@@ -3,6 +3,9 @@
 //! and runs it ([`crate::job::run`]); this prints what it ended with.
 
 use clap::Args;
+use clap_complete::ArgValueCompleter;
+
+use super::complete;
 
 use super::error::CliResult;
 use super::output::print_json;
@@ -17,12 +20,13 @@ use crate::study::results::StudyResults;
 #[derive(Debug, Args, Clone)]
 pub struct RunArgs {
     /// Study preset name (see `wingbeat presets`) or a study TOML file.
+    #[arg(add = ArgValueCompleter::new(complete::studies))]
     pub study: String,
     /// Bird: preset name, TOML file or `mass:KG` (same as `--set bird=…`).
-    #[arg(long)]
+    #[arg(long, add = ArgValueCompleter::new(complete::birds))]
     pub bird: Option<String>,
     /// Override a study setting, e.g. `--set speeds=0:24:4`; repeatable. `--list-keys` lists the keys.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
+    #[arg(long = "set", value_name = "KEY=VALUE", add = ArgValueCompleter::new(complete::set_keys))]
     pub set: Vec<String>,
     /// Session directory (created; or, with --resume, the session to finish: path or id).
     #[arg(long)]
@@ -40,7 +44,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub resume: bool,
     /// Wake studies: take the wingbeat from this session (path or id) instead of optimising.
-    #[arg(long)]
+    #[arg(long, add = ArgValueCompleter::new(complete::sessions))]
     pub from: Option<String>,
     /// Wake studies with --from: the solution id (default: the best of the first point).
     #[arg(long)]

@@ -6,6 +6,9 @@
 //! ([`crate::job::slurm`]).
 
 use clap::Args;
+use clap_complete::ArgValueCompleter;
+
+use super::complete;
 use std::path::PathBuf;
 
 use super::error::CliResult;
@@ -16,12 +19,13 @@ use crate::job::slurm::SlurmRequest;
 #[derive(Debug, Args, Clone)]
 pub struct SlurmArgs {
     /// Study preset name (see `wingbeat presets`) or a study TOML file.
+    #[arg(add = ArgValueCompleter::new(complete::studies))]
     pub study: String,
     /// Bird: preset name, TOML file or `mass:KG` (same as `--set bird=…`).
-    #[arg(long)]
+    #[arg(long, add = ArgValueCompleter::new(complete::birds))]
     pub bird: Option<String>,
     /// Override a study setting, e.g. `--set speeds=0:24:4`; repeatable.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
+    #[arg(long = "set", value_name = "KEY=VALUE", add = ArgValueCompleter::new(complete::set_keys))]
     pub set: Vec<String>,
     /// Number of shards = array tasks (1 ≤ N ≤ the study's search units).
     #[arg(long, value_name = "N")]
