@@ -263,6 +263,110 @@ fn list_keys_gives_every_key_with_what_it_takes_and_the_studys_value() {
     assert!(err.contains("built-in studies"), "{err}");
 }
 
+/// `--list-keys` rows as `key → value` (`None`: no value).
+fn values(h: &Path, args: &[&str]) -> std::collections::BTreeMap<String, Option<String>> {
+    let mut all = vec!["run"];
+    all.extend_from_slice(args);
+    all.extend(["--list-keys", "--json"]);
+    json(&wingbeat(h, &all))
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            let value = r["value"].as_str().map(str::to_string);
+            (r["key"].as_str().unwrap().to_string(), value)
+        })
+        .collect()
+}
+
+/// A number of a preset file, `[table] key`.
+fn preset_number(file: &str, table: &str, key: &str) -> f64 {
+    let text = std::fs::read_to_string(file).unwrap();
+    let doc: toml::Table = toml::from_str(&text).unwrap();
+    let value = &doc[table][key];
+    value
+        .as_float()
+        .or(value.as_integer().map(|k| k as f64))
+        .unwrap()
+}
+
+#[test]
+fn list_keys_shows_a_scans_and_a_wake_studys_own_values() {
+    let h = home("cli-manage", "list-keys-values");
+    let scan_file = "presets/studies/pronation-scan.toml";
+    let scan = values(&h, &["pronation-scan"]);
+    // Every key of the scan has the value it runs with: the preset's.
+    for (key, value) in &scan {
+        assert!(value.is_some(), "{key} has no value: {scan:?}");
+    }
+    let number = |k: &str| scan[k].as_deref().unwrap().parse::<f64>().unwrap();
+    assert_eq!(
+        number("kinematics.frequency_hz"),
+        preset_number(scan_file, "kinematics", "frequency_hz")
+    );
+    assert_eq!(number("kinematics.stroke_plane_deg"), -90.0);
+    assert_eq!(number("resolution.timesteps"), 400.0);
+    assert_eq!(
+        number("parameters.stop_deg"),
+        preset_number(scan_file, "parameters", "stop_deg")
+    );
+    assert_eq!(number("parameters.step_deg"), 1.0);
+    // --set changes what is listed; lists are written as --set takes them.
+    let set = values(&h, &["pronation-scan", "--set", "parameters.step_deg=2.5"]);
+    assert_eq!(set["parameters.step_deg"].as_deref(), Some("2.5"));
+    let convergence = values(&h, &["convergence"]);
+    assert_eq!(
+        convergence["parameters.elements"].as_deref(),
+        Some("2,4,8,16,32,64")
+    );
+
+    let wake = values(&h, &["wake-glide"]);
+    let wake_file = "presets/studies/wake-glide.toml";
+    for key in [
+        "control_points",
+        "releases_per_beat",
+        "steps_per_beat",
+        "beats",
+    ] {
+        let listed: f64 = wake[&format!("wake.{key}")]
+            .as_deref()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert_eq!(listed, preset_number(wake_file, "wake", key), "wake.{key}");
+    }
+    assert_eq!(wake["wake.release_only_extended"].as_deref(), Some("0"));
+    // The default core radius: ¼ of the pigeon's mean chord S*/l*
+    // (presets/birds/pigeon.toml; thesis §4.4.2).
+    let bird = "presets/birds/pigeon.toml";
+    let quarter_chord =
+        0.25 * preset_number(bird, "wing", "area_m2") / preset_number(bird, "wing", "length_m");
+    let core: f64 = wake["wake.core_radius_m"]
+        .as_deref()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (core - quarter_chord).abs() < 1e-12,
+        "{core} vs {quarter_chord}"
+    );
+    // A glide has no optimisation source and no session to take a wingbeat from.
+    assert_eq!(wake["source.KEY"], None);
+    assert_eq!(wake["from"], None);
+    let cruise = values(
+        &h,
+        &[
+            "wake-min-power-cruise",
+            "--set",
+            "source.mesh.points_per_variable=2",
+        ],
+    );
+    assert_eq!(
+        cruise["source.KEY"].as_deref(),
+        Some("min-power-cruise with mesh.points_per_variable=2")
+    );
+}
+
 #[test]
 fn the_readme_key_table_matches_list_keys() {
     let h = home("cli-manage", "readme-keys");

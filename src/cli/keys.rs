@@ -2,8 +2,9 @@
 //! it takes (meaning, unit, range) and the study's value of it, the bird's
 //! parameters (`body.*`, `wing.*`, `aero.*`) included. The keys and their
 //! help come from the study layer (`study::spec::set_keys`, a scan's
-//! `set_keys`, `study::wake_study::WAKE_SET_KEYS`), the values from
-//! [`crate::study::spec::preset_value`]; the README's key table is checked
+//! `set_keys`, `study::wake_study::WAKE_SET_KEYS`), the values from the
+//! resolved study itself ([`crate::study::spec::preset_value`],
+//! `ScanSpec::set_value`, `WakeStudySpec::set_value`); the README's key table is checked
 //! against this list (tests/cli_manage.rs).
 
 use serde::Serialize;
@@ -45,17 +46,20 @@ pub fn rows(study: &AnyStudy) -> CliResult<Vec<KeyRow>> {
             .set_keys()
             .into_iter()
             .map(|(k, h)| {
-                let value = (k == "bird").then(|| spec.bird.clone());
+                let value = spec.set_value(&k);
                 row(k, h, value)
             })
             .collect(),
-        AnyStudy::Wake(spec) => crate::study::wake_study::WAKE_SET_KEYS
-            .iter()
-            .map(|(k, h)| {
-                let value = (*k == "bird").then(|| spec.bird.clone());
-                row(k.to_string(), h.to_string(), value)
-            })
-            .collect(),
+        AnyStudy::Wake(spec) => {
+            let bird = preset::bird::load(&spec.bird)?;
+            crate::study::wake_study::WAKE_SET_KEYS
+                .iter()
+                .map(|(k, h)| {
+                    let value = spec.set_value(k, Some(&bird));
+                    row(k.to_string(), h.to_string(), value)
+                })
+                .collect()
+        }
     })
 }
 

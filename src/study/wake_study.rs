@@ -14,7 +14,9 @@ use super::results::{Solution, StudyResults, Table};
 use crate::model::named::UnknownName;
 use crate::model::{Bird, FlightCondition, Kinematics};
 use crate::wake::field::{FieldGrid, FieldPlane};
-use crate::wake::{glide_case, simulate_until, Wake, WakeError, WakeSeries, WakeSettings};
+use crate::wake::{
+    glide_case, minimum_core_radius_m, simulate_until, Wake, WakeError, WakeSeries, WakeSettings,
+};
 
 /// Where a wake study's wingbeats come from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -202,6 +204,41 @@ impl WakeStudySpec {
             }
         }
         Ok(())
+    }
+
+    /// The value of the `--set` key `key` (one of [`WAKE_SET_KEYS`]) in
+    /// this study, as `--set` takes it: what `--list-keys` shows. `bird` is
+    /// the study's bird, which gives the default core radius (¼ of its mean
+    /// chord); the wake settings are read from their serialised form, whose
+    /// field names are the keys' names. `None`: no value (`from` and
+    /// `solution` unset, `source.KEY` of a study without an optimisation).
+    pub fn set_value(&self, key: &str, bird: Option<&Bird>) -> Option<String> {
+        match key {
+            "bird" => return Some(self.bird.clone()),
+            "from" => return self.from_session.clone(),
+            "solution" => return self.from_solution.clone(),
+            "source.KEY" => {
+                return match &self.source {
+                    WakeSource::Optimise { study, sets } if sets.is_empty() => Some(study.clone()),
+                    WakeSource::Optimise { study, sets } => {
+                        Some(format!("{study} with {}", sets.join(" ")))
+                    }
+                    _ => None,
+                }
+            }
+            _ => {}
+        }
+        let name = key.strip_prefix("wake.")?;
+        if name == "core_radius_m" && self.settings.core_radius_m.is_none() {
+            let resolution = crate::model::Resolution {
+                elements: self.settings.elements,
+                timesteps: self.settings.steps_per_beat,
+            };
+            let geometry = crate::model::geometry::WingGeometry::new(bird?, resolution).ok()?;
+            return Some(format!("{}", minimum_core_radius_m(&geometry)));
+        }
+        let settings = serde_json::to_value(&self.settings).ok()?;
+        super::spec::set_text(settings.get(name)?)
     }
 
     /// The field window at streamwise position `x`.

@@ -80,7 +80,9 @@ pub use diagnostics::RmsGeometry;
 pub use elements::{Marker, ShedElement, VortexView, WakeSnapshot, Wing};
 pub use field::{FieldGrid, FieldPlane};
 pub use series::{WakeFrame, WakeSeries};
-pub use settings::{GlideTiming, ReleaseLine, ResolvedSettings, ShedVorticity, WakeSettings};
+pub use settings::{
+    minimum_core_radius_m, GlideTiming, ReleaseLine, ResolvedSettings, ShedVorticity, WakeSettings,
+};
 pub use shedding::CirculationSpeed;
 pub use simulate::{simulate, simulate_series, simulate_until};
 

@@ -4,7 +4,14 @@
 use serde::{Deserialize, Serialize};
 
 use super::{CirculationSpeed, CoreModel, VortexKernel, WakeError};
+use crate::model::geometry::WingGeometry;
 use crate::model::{Resolution, Variant};
+
+/// The smallest vortex core radius, and the default: ¼ of the wing's mean
+/// chord (thesis §4.4.2).
+pub fn minimum_core_radius_m(geometry: &WingGeometry) -> f64 {
+    0.25 * geometry.mean_chord_m()
+}
 
 /// Which vorticity leaves the wing.
 #[derive(

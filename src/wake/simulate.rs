@@ -311,7 +311,7 @@ impl<'a> Setup<'a> {
 /// The vortex core: the settings' radius, at least ¼ of the mean chord
 /// (thesis §4.4.2; smaller is refused).
 fn core_model(settings: &WakeSettings, geometry: &WingGeometry) -> Result<CoreModel, WakeError> {
-    let min_core = 0.25 * geometry.mean_chord_m();
+    let min_core = super::settings::minimum_core_radius_m(geometry);
     let core_radius = settings.core_radius_m.unwrap_or(min_core);
     if core_radius < min_core * (1.0 - 1e-12) {
         return Err(setting(

@@ -173,6 +173,32 @@ impl ScanSpec {
         keys
     }
 
+    /// The value of the `--set` key `key` (one of [`ScanSpec::set_keys`])
+    /// in this scan, as `--set` takes it: what `--list-keys` shows. The
+    /// parameters are read from the spec's own serialised form, whose field
+    /// names are the keys' names.
+    pub fn set_value(&self, key: &str) -> Option<String> {
+        if key == "bird" {
+            return Some(self.bird.clone());
+        }
+        if let Some(variable) = key.strip_prefix("kinematics.").and_then(Variable::from_key) {
+            return Some(format!(
+                "{}",
+                variable.get(&self.kinematics, &self.condition)
+            ));
+        }
+        match key {
+            "resolution.elements" => return Some(self.resolution.elements.to_string()),
+            "resolution.timesteps" => return Some(self.resolution.timesteps.to_string()),
+            _ => {}
+        }
+        let name = key.strip_prefix("parameters.")?;
+        let parameters = serde_json::to_value(&self.parameters).ok()?;
+        // `{"pronation-scan": {"start_deg": …}}`: the one variant's fields.
+        let fields = parameters.as_object()?.values().next()?;
+        crate::study::spec::set_text(fields.get(name)?)
+    }
+
     /// Check the whole spec (after every override).
     pub fn validate(&self) -> Result<(), SetError> {
         if self.parameters.kind() != self.kind {

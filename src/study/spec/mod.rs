@@ -10,7 +10,7 @@ mod values;
 pub use keys::{
     apply_bird_overrides, bird_parameter, set_keys, SetKey, BIRD_KEYS, VALIDATION_KEYS,
 };
-pub use values::preset_value;
+pub use values::{preset_value, set_text};
 
 use serde::{Deserialize, Serialize};
 

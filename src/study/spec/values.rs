@@ -2,12 +2,36 @@
 //! as `--set` takes it: what `wingbeat run STUDY --list-keys` and the
 //! workbench's launch form show as the preset's value.
 
+use serde_json::Value;
+
 use super::{bird_parameter, Speeds, StudySpec};
 use crate::model::{Bird, Variable};
 use crate::study::flight::Setting;
 
 fn number(x: f64) -> String {
     format!("{x}")
+}
+
+/// A setting read from a spec's JSON form, written as `--set` takes it:
+/// a number as it is, a list comma-separated (`none` when empty), a flag
+/// `1`/`0`, a name as it is; `None` for an unset (`null`) setting.
+pub fn set_text(value: &Value) -> Option<String> {
+    Some(match value {
+        Value::Null => return None,
+        Value::Bool(b) => u8::from(*b).to_string(),
+        Value::Number(n) => match n.as_u64() {
+            Some(k) => k.to_string(),
+            None => number(n.as_f64()?),
+        },
+        Value::String(s) => s.clone(),
+        Value::Array(items) if items.is_empty() => "none".into(),
+        Value::Array(items) => items
+            .iter()
+            .map(set_text)
+            .collect::<Option<Vec<_>>>()?
+            .join(","),
+        Value::Object(_) => return None,
+    })
 }
 
 /// Speeds as `--set speeds=` takes them: `free`, `START:STOP:STEP` when
