@@ -1,7 +1,7 @@
 //! The command line a user who never opens the workbench lives in (issue
 //! 14): shell completions (real bash, and the zsh/fish protocol) and manual pages, `run STUDY --list-keys` (and
 //! the README's key table, which must match it), `wingbeat cancel` and
-//! `wingbeat rm`, and one exit code (2) for a missing session in every
+//! `wingbeat rm`, and the same exit code for the same error in every
 //! command.
 
 mod cli_support;
@@ -502,17 +502,231 @@ fn rm_refuses_a_running_session_and_paths_outside_the_sessions_directory() {
     assert!(!inside.exists());
 }
 
+/// Every command, given a bad value, an unknown name or a missing session,
+/// exits 2 and names the field and the value; a write the system refuses
+/// exits 1 (docs/formats.md#exit-codes). One row per case: the arguments
+/// (`SESSION` is a finished session of this home), the exit code, and what
+/// the message must name.
 #[test]
-fn a_missing_session_exits_2_in_every_command() {
-    let h = home("cli-manage", "missing");
-    for args in [
-        vec!["show", "nope"],
-        vec!["export", "nope", "--what", "solutions"],
-        vec!["cancel", "nope"],
-        vec!["rm", "--yes", "nope"],
-        vec!["run", "cruise-speed-sweep", "--resume", "--session", "nope"],
-    ] {
-        let err = failure(&wingbeat(&h, &args), 2);
-        assert!(err.contains("nope"), "{args:?}: {err}");
+fn every_command_gives_the_same_exit_code_for_the_same_error() {
+    let h = home("cli-manage", "exit-codes");
+    stdout(&wingbeat(&h, &["run", "twist"]));
+    let listed = json(&wingbeat(&h, &["sessions", "--json"]));
+    let session = listed["sessions"][0]["id"].as_str().unwrap().to_string();
+    let eval = |speed: &'static str| {
+        vec![
+            "eval",
+            "--speed",
+            speed,
+            "--frequency",
+            "9",
+            "--elevation",
+            "50",
+            "--pronation",
+            "10",
+            "--stroke-plane",
+            "-20",
+            "--extension",
+            "0.5",
+            "--downstroke-ratio",
+            "0.5",
+        ]
+    };
+    let shards = ["slurm", "cruise-speed-sweep", "--shards"];
+    let cases: Vec<(Vec<&str>, i32, &[&str])> = vec![
+        // Bad values: the field, the value and the allowed range.
+        (eval("1000"), 2, &["--speed", "1000", "100"]),
+        (eval("nan"), 2, &["--speed", "NaN"]),
+        (
+            vec!["run", "twist", "--set", "parameters.samples=2"],
+            2,
+            &["parameters.samples", "2", "8"],
+        ),
+        (
+            vec!["run", "twist", "--threads", "0"],
+            2,
+            &["--threads", "0", "1024"],
+        ),
+        (
+            vec!["run", "cruise-speed-sweep", "--shard", "5/2"],
+            2,
+            &["--shard", "5"],
+        ),
+        ([&shards[..], &["0"]].concat(), 2, &["--shards", "0"]),
+        (
+            [&shards[..], &["2", "--time", "99"]].concat(),
+            2,
+            &["--time", "99"],
+        ),
+        (
+            [&shards[..], &["2", "--mem", "4G\n"]].concat(),
+            2,
+            &["--mem", "control character"],
+        ),
+        (
+            vec!["rerun", "SESSION", "--threads", "0"],
+            2,
+            &["--threads", "0"],
+        ),
+        (
+            vec!["cancel", "SESSION", "--timeout", "0"],
+            2,
+            &["--timeout", "0"],
+        ),
+        (
+            vec!["export", "SESSION", "--what", "tables", "--format", "vtk"],
+            2,
+            &["--format", "vtk"],
+        ),
+        (
+            vec!["plot", "SESSION", "--what", "power-curve", "--out", "f.png"],
+            2,
+            &["--out", "f.png"],
+        ),
+        (
+            vec!["bench", "studies", "--only", "twist"],
+            2,
+            &["--only", "twist"],
+        ),
+        (vec!["presets", "--kind", "fish"], 2, &["--kind", "fish"]),
+        (vec!["completions", "tcsh"], 2, &["tcsh"]),
+        (vec!["sessions", "--bogus"], 2, &["--bogus"]),
+        // Unknown names: the name and what exists.
+        (
+            vec!["run", "no-such-study"],
+            2,
+            &["no-such-study", "built-in studies"],
+        ),
+        (
+            vec!["run", "twist", "--set", "no.key=1"],
+            2,
+            &["no.key", "valid keys"],
+        ),
+        (
+            vec!["run", "twist", "--bird", "dodo"],
+            2,
+            &["dodo", "built-in birds"],
+        ),
+        (
+            [&["eval", "--bird", "dodo"][..], &eval("10")[1..]].concat(),
+            2,
+            &["dodo", "built-in birds"],
+        ),
+        (
+            [&["slurm", "no-such-study"][..], &["--shards", "2"]].concat(),
+            2,
+            &["no-such-study", "built-in studies"],
+        ),
+        (
+            vec!["schema", "no-such-doc"],
+            2,
+            &["no-such-doc", "results"],
+        ),
+        (
+            vec!["export", "SESSION", "--what", "tables", "--table", "nope"],
+            2,
+            &["table", "twist"],
+        ),
+        (
+            vec![
+                "plot",
+                "SESSION",
+                "--what",
+                "histories",
+                "--solution",
+                "7.7",
+            ],
+            2,
+            &["7.7"],
+        ),
+        (
+            vec!["export", "SESSION", "--what", "wake"],
+            2,
+            &["wake case"],
+        ),
+        // A missing session, in every command that takes one.
+        (vec!["show", "nope"], 2, &["nope"]),
+        (vec!["export", "nope", "--what", "solutions"], 2, &["nope"]),
+        (vec!["plot", "nope", "--what", "power-curve"], 2, &["nope"]),
+        (vec!["cancel", "nope"], 2, &["nope"]),
+        (vec!["rm", "--yes", "nope"], 2, &["nope"]),
+        (vec!["rerun", "nope"], 2, &["nope"]),
+        (vec!["merge", "merged", "nope"], 2, &["nope"]),
+        (
+            vec!["run", "cruise-speed-sweep", "--resume", "--session", "nope"],
+            2,
+            &["nope"],
+        ),
+        (
+            vec!["run", "wake-min-power-cruise", "--from", "nope"],
+            2,
+            &["nope"],
+        ),
+        // Refused for what the session is.
+        (vec!["cancel", "SESSION"], 2, &["not running"]),
+        (vec!["merge", "merged", "SESSION"], 2, &["not a shard"]),
+        // The system refuses the write: a failure, not bad input.
+        (
+            vec![
+                "export",
+                "SESSION",
+                "--what",
+                "tables",
+                "--format",
+                "json",
+                "--out",
+                "/dev/full",
+            ],
+            1,
+            &["/dev/full"],
+        ),
+        (
+            vec!["man", "--out", "/proc/wingbeat-man"],
+            1,
+            &["/proc/wingbeat-man"],
+        ),
+    ];
+    let mut commands = BTreeSet::new();
+    for (args, code, named) in &cases {
+        let args: Vec<String> = args
+            .iter()
+            .map(|a| a.replace("SESSION", &session).replace("\\n", "\n"))
+            .collect();
+        let out = Command::new(cli_support::bin())
+            .args(&args)
+            .current_dir(&h)
+            .env("WINGBEAT_HOME", &h)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(*code), "{args:?}: {err}");
+        for name in *named {
+            assert!(
+                err.contains(name),
+                "{args:?}: the message does not name `{name}`: {err}"
+            );
+        }
+        commands.insert(args[0].clone());
     }
+    let every: BTreeSet<String> = [
+        "eval",
+        "run",
+        "show",
+        "export",
+        "plot",
+        "cancel",
+        "rm",
+        "slurm",
+        "merge",
+        "rerun",
+        "schema",
+        "presets",
+        "sessions",
+        "bench",
+        "man",
+        "completions",
+    ]
+    .map(String::from)
+    .into();
+    assert_eq!(commands, every);
 }
