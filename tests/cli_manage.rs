@@ -116,6 +116,18 @@ fn completions_offer_the_studys_set_keys_studies_sessions_and_birds() {
         ],
     );
     assert_eq!(later, ["resolution.timesteps="]);
+    // A wake study's source.KEY: the keys of its optimisation source.
+    let source = bash_completes(
+        &h,
+        &[
+            "wingbeat",
+            "run",
+            "wake-min-power-cruise",
+            "--set",
+            "source.mesh.",
+        ],
+    );
+    assert_eq!(source, ["source.mesh.points_per_variable="]);
     // Studies of every kind after run.
     let studies = bash_completes(&h, &["wingbeat", "run", "wake-"]);
     assert!(studies.contains(&"wake-glide".to_string()), "{studies:?}");

@@ -21,6 +21,8 @@ use std::ffi::{OsStr, OsString};
 use super::error::{CliError, CliResult};
 use crate::preset;
 use crate::session;
+use crate::study::wake_study::WakeSource;
+use crate::study::AnyStudy;
 
 /// The environment variable that asks this process for completions.
 pub const COMPLETE_VAR: &str = "COMPLETE";
@@ -144,14 +146,43 @@ pub fn set_keys(current: &OsStr) -> Vec<CompletionCandidate> {
     let Ok(rows) = super::keys::rows(&any) else {
         return Vec::new();
     };
-    let keys = rows.into_iter().map(|r| {
+    let mut keys = Vec::new();
+    for r in rows {
+        if r.key == "source.KEY" {
+            keys.extend(source_keys(&any));
+            continue;
+        }
         let help = match r.value {
             Some(value) => format!("{} [{value}]", r.takes),
             None => r.takes,
         };
-        (format!("{}=", r.key), help)
-    });
+        keys.push((format!("{}=", r.key), help));
+    }
     matching(&word, keys)
+}
+
+/// A wake study's `source.KEY`: the keys of its optimisation source study,
+/// each as `source.KEY=` (none for a glide or an explicit wingbeat).
+fn source_keys(any: &AnyStudy) -> Vec<(String, String)> {
+    let AnyStudy::Wake(wake) = any else {
+        return Vec::new();
+    };
+    let WakeSource::Optimise { study, sets } = &wake.source else {
+        return Vec::new();
+    };
+    let Ok((source, _)) = preset::any::build(study, Some(&wake.bird), sets) else {
+        return Vec::new();
+    };
+    super::keys::rows(&source)
+        .unwrap_or_default()
+        .into_iter()
+        .map(|r| {
+            (
+                format!("source.{}=", r.key),
+                format!("{study}: {}", r.takes),
+            )
+        })
+        .collect()
 }
 
 /// The study (and `--bird`) of the `run` or `slurm` command being
