@@ -16,7 +16,8 @@ use crate::model::{Bird, FlightCondition, Kinematics};
 use crate::wake::cost::FieldSize;
 use crate::wake::field::{FieldGrid, FieldPlane};
 use crate::wake::{
-    glide_case, march_size, simulate_until, Wake, WakeCost, WakeError, WakeSeries, WakeSettings,
+    glide_case, march_size, minimum_core_radius_m, simulate_until, Wake, WakeCost, WakeError,
+    WakeSeries, WakeSettings,
 };
 
 /// Where a wake study's wingbeats come from.
@@ -205,6 +206,41 @@ impl WakeStudySpec {
             }
         }
         Ok(())
+    }
+
+    /// The value of the `--set` key `key` (one of [`WAKE_SET_KEYS`]) in
+    /// this study, as `--set` takes it: what `--list-keys` shows. `bird` is
+    /// the study's bird, which gives the default core radius (¼ of its mean
+    /// chord); the wake settings are read from their serialised form, whose
+    /// field names are the keys' names. `None`: no value (`from` and
+    /// `solution` unset, `source.KEY` of a study without an optimisation).
+    pub fn set_value(&self, key: &str, bird: Option<&Bird>) -> Option<String> {
+        match key {
+            "bird" => return Some(self.bird.clone()),
+            "from" => return self.from_session.clone(),
+            "solution" => return self.from_solution.clone(),
+            "source.KEY" => {
+                return match &self.source {
+                    WakeSource::Optimise { study, sets } if sets.is_empty() => Some(study.clone()),
+                    WakeSource::Optimise { study, sets } => {
+                        Some(format!("{study} with {}", sets.join(" ")))
+                    }
+                    _ => None,
+                }
+            }
+            _ => {}
+        }
+        let name = key.strip_prefix("wake.")?;
+        if name == "core_radius_m" && self.settings.core_radius_m.is_none() {
+            let resolution = crate::model::Resolution {
+                elements: self.settings.elements,
+                timesteps: self.settings.steps_per_beat,
+            };
+            let geometry = crate::model::geometry::WingGeometry::new(bird?, resolution).ok()?;
+            return Some(format!("{}", minimum_core_radius_m(&geometry)));
+        }
+        let settings = serde_json::to_value(&self.settings).ok()?;
+        super::spec::set_text(settings.get(name)?)
     }
 
     /// The field window at streamwise position `x`.
