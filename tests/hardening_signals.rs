@@ -138,6 +138,14 @@ fn glide_study(dir: &Path, planes: usize, wake: &str) -> PathBuf {
     path
 }
 
+/// The session `s` of `home` and `wingbeat run` of [`glide_study`] into it.
+fn glide_run(home: &Path, planes: usize, wake: &str) -> (PathBuf, Vec<String>) {
+    let study = glide_study(home, planes, wake);
+    let session = home.join("s");
+    let args = vec!["run".to_string(), study.display().to_string()];
+    (session.clone(), with_session(args, &session))
+}
+
 #[test]
 fn a_wake_run_ignored_sigterm_and_sigint() {
     let home = home("signals", "wake-steps");
@@ -161,10 +169,8 @@ fn field_planes_ignored_a_signal_and_the_wake_stage_wrote_no_heartbeat() {
     let home = home("signals", "field-planes");
     // 30 × 403² grid nodes against the markers of 16 filaments per wing:
     // about half a minute of field planes on this machine.
-    let study = glide_study(&home, 30, "control_points = 16");
-    let session = home.join("s");
-    let args = vec!["run".to_string(), study.display().to_string()];
-    let mut run = start(&home, &with_session(args, &session));
+    let (session, args) = glide_run(&home, 30, "control_points = 16");
+    let mut run = start(&home, &args);
     run.wait_for(&session, "the field planes", |p| {
         p.stage == "wake" && p.units_total > 0 && p.units_done == p.units_total
     });
@@ -248,4 +254,86 @@ fn a_merge_stops_within_a_second_of_sigterm_while_refining() {
     run.wait_for(&merged, "the merge's refinement", |p| p.stage == "refine");
     std::thread::sleep(Duration::from_millis(300));
     assert_cancelled_resumable(&merged, run.signal(libc::SIGTERM));
+}
+
+/// The hidden directory under `out` where a running export of `stem`'s
+/// pieces puts them, once it holds a piece.
+fn staged_piece(out: &Path, stem: &str) -> Option<PathBuf> {
+    let prefix = format!(".{stem}.tmp.");
+    std::fs::read_dir(out)
+        .ok()?
+        .flatten()
+        .find(|e| e.file_name().to_string_lossy().starts_with(&prefix))
+        .filter(|e| std::fs::read_dir(e.path()).is_ok_and(|mut d| d.next().is_some()))
+        .map(|e| e.path())
+}
+
+/// Every file under `dir`, recursively, in order.
+fn files_under(dir: &Path) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap().flatten() {
+        let path = entry.path();
+        if path.is_dir() {
+            files.extend(files_under(&path));
+        } else {
+            files.push(path);
+        }
+    }
+    files.sort();
+    files
+}
+
+#[test]
+fn a_signal_killed_an_export_and_left_temporary_files_and_half_a_collection() {
+    // Before the fix SIGTERM killed `wingbeat export` at once (exit 143),
+    // leaving `.grid-NN.vts.tmp.PID.0` and the pieces written so far beside
+    // the old index. 12 field planes of 401 × 401 nodes: a .vtm of
+    // 12 × 20 MB pieces, about a second of writing.
+    let home = home("signals", "export");
+    let (session, args) = glide_run(&home, 12, "control_points = 8");
+    let ran = wingbeat(&home, &args);
+    assert!(
+        ran.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ran.stderr)
+    );
+    let out = home.join("out");
+    std::fs::create_dir_all(out.join("f")).unwrap();
+    let (index, old_piece) = (out.join("f.vtm"), out.join("f").join("grid-00.vts"));
+    std::fs::write(&index, "old index\n").unwrap();
+    std::fs::write(&old_piece, "old piece\n").unwrap();
+    let before = files_under(&out);
+    for signal in [libc::SIGTERM, libc::SIGINT] {
+        let args: Vec<String> = ["export", &session.display().to_string()]
+            .into_iter()
+            .chain(["--what", "field", "--format", "vts", "--force", "--out"])
+            .map(String::from)
+            .chain([index.display().to_string()])
+            .collect();
+        let mut export = start(&home, &args);
+        let deadline = Instant::now() + REACH_WITHIN;
+        while staged_piece(&out, "f").is_none() {
+            if let Some(status) = export.child.try_wait().unwrap() {
+                panic!("export ended ({status}) before writing its pieces");
+            }
+            assert!(Instant::now() < deadline, "never began writing its pieces");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        let (took, code, stderr) = export.signal(signal);
+        assert!(
+            took <= STOP_WITHIN,
+            "took {took:?} to stop; stderr: {stderr}"
+        );
+        assert_eq!(code, Some(1), "stderr: {stderr}");
+        assert!(stderr.contains("export cancelled by signal"), "{stderr}");
+        assert_eq!(files_under(&out), before, "a file was left or removed");
+        assert_eq!(std::fs::read_to_string(&index).unwrap(), "old index\n");
+        assert_eq!(std::fs::read_to_string(&old_piece).unwrap(), "old piece\n");
+        assert!(staged_piece(&out, "f").is_none());
+        assert_eq!(
+            std::fs::read_dir(&out).unwrap().count(),
+            2,
+            "only f.vtm and f/"
+        );
+    }
 }

@@ -101,7 +101,8 @@ fn export_code(e: &ExportError) -> i32 {
         ExportError::Csv(_)
         | ExportError::Json(_)
         | ExportError::StoredHistories(_)
-        | ExportError::Draw(_) => FAILURE,
+        | ExportError::Draw(_)
+        | ExportError::Cancelled => FAILURE,
         ExportError::Unsupported(_)
         | ExportError::Instants { .. }
         | ExportError::NoSolution

@@ -10,7 +10,10 @@ use std::path::{Path, PathBuf};
 use super::error::{CliError, CliResult};
 use super::output::{check_user_output, report_written, write_user_output};
 use crate::export::document::{sidecar_bytes, sidecar_path, ExportInfo};
-use crate::export::{self, tables, Format, FrameChoice, PictureOptions, What};
+use crate::export::{
+    self, tables, Content, ExportError, Format, FrameChoice, PictureOptions, What,
+};
+use crate::job::control::{cancelled, install_cancel_handlers};
 use crate::job::histories::stored_or_replayed;
 use crate::session::{self, names, Session};
 use crate::study::results::StudyResults;
@@ -101,8 +104,14 @@ impl Destination {
     /// Writes every file of `rendered` ([`export::Rendered::files`]: a
     /// collection's pieces, its index, the sidecar), then reports the
     /// export's path. Standard output takes a one-file export only, without
-    /// its sidecar.
+    /// its sidecar. A signal before the last piece is written leaves every
+    /// file as it was ([`write_pieces`]); the index and sidecar follow the
+    /// pieces without a pause.
     fn write_rendered(&self, rendered: &export::Rendered, force: bool) -> CliResult {
+        let pieces = match &rendered.content {
+            Content::Collection(c) => c.pieces.len(),
+            Content::File(_) => 0,
+        };
         match self {
             Destination::Given(path) if path.as_os_str() == "-" => match rendered.bytes() {
                 Some(bytes) => write_user_output(path, bytes, force),
@@ -112,25 +121,68 @@ impl Destination {
                 ))),
             },
             Destination::Given(path) => {
-                for (file, bytes) in rendered.files(path)? {
-                    if let Some(dir) = file.parent().filter(|d| !d.as_os_str().is_empty()) {
-                        create_dir(dir)?;
+                let files = rendered.files(path)?;
+                // What a write would refuse is refused before any is written.
+                for (file, _) in &files {
+                    if file.symlink_metadata().is_ok() {
+                        check_user_output(file, force)?;
                     }
-                    write_user_output(&file, &bytes, force)?;
+                }
+                write_pieces(&files[..pieces])?;
+                for (file, bytes) in &files[pieces..] {
+                    write_user_output(file, bytes, force)?;
                 }
                 report_written(path)
             }
             Destination::Default(path) => {
-                for (file, bytes) in rendered.files(path)? {
-                    if let Some(dir) = file.parent() {
-                        create_dir(dir)?;
-                    }
-                    session::write_atomic(&file, &bytes)?;
+                let files = rendered.files(path)?;
+                if let Some(dir) = path.parent() {
+                    create_dir(dir)?;
+                }
+                write_pieces(&files[..pieces])?;
+                for (file, bytes) in &files[pieces..] {
+                    session::write_atomic(file, bytes)?;
                 }
                 outln!("{}", path.display())
             }
         }
     }
+}
+
+/// Writes a collection's `pieces` (all in one directory) so that a signal
+/// or a failure leaves none of them: into the hidden directory
+/// `.DIR.tmp.PID` beside theirs, asking [`cancelled`] before each piece,
+/// then renamed into their directory together. The hidden directory is
+/// removed in every case; on a signal nothing was written.
+fn write_pieces(pieces: &[(PathBuf, Vec<u8>)]) -> CliResult {
+    let Some(dir) = pieces.first().and_then(|(file, _)| file.parent()) else {
+        return Ok(());
+    };
+    let name = dir.file_name().unwrap_or_default().to_string_lossy();
+    let staging = dir.with_file_name(format!(".{name}.tmp.{}", std::process::id()));
+    let staged = |file: &Path| staging.join(file.file_name().unwrap_or_default());
+    create_dir(&staging)?;
+    let written = (|| {
+        for (file, bytes) in pieces {
+            if cancelled() {
+                return Err(ExportError::Cancelled.into());
+            }
+            std::fs::write(staged(file), bytes).map_err(|e| {
+                CliError::Failure(format!("cannot write {}: {e}", staged(file).display()))
+            })?;
+        }
+        if cancelled() {
+            return Err(ExportError::Cancelled.into());
+        }
+        create_dir(dir)?;
+        for (file, _) in pieces {
+            std::fs::rename(staged(file), file)
+                .map_err(|e| CliError::Failure(format!("cannot write {}: {e}", file.display())))?;
+        }
+        Ok(())
+    })();
+    let _ = std::fs::remove_dir_all(&staging);
+    written
 }
 
 /// Writes the study's tables: one CSV file each with its sidecar (into a
@@ -184,7 +236,10 @@ fn export_tables(s: &Session, results: &StudyResults, args: &ExportArgs) -> CliR
 }
 
 /// Run `wingbeat export`: write the file and print its path on stdout.
+/// A signal (SIGTERM, SIGINT, SIGHUP) stops a long export with exit 1
+/// and leaves every target as it was (docs/reliability.md).
 pub fn run(args: &ExportArgs) -> CliResult {
+    install_cancel_handlers();
     let (s, results) = open(&args.session)?;
     let single_file = !(args.what == What::Tables && args.format == Format::Csv);
     if let (Some(out), true) = (&args.out, single_file) {
@@ -199,7 +254,7 @@ pub fn run(args: &ExportArgs) -> CliResult {
         results: &results,
         histories: &histories,
     };
-    let rendered = export::render(
+    let rendered = export::render_until(
         &source,
         &export::Request {
             what: args.what,
@@ -210,7 +265,11 @@ pub fn run(args: &ExportArgs) -> CliResult {
                 instants: args.instants,
             },
         },
+        &cancelled,
     )?;
+    if cancelled() {
+        return Err(ExportError::Cancelled.into());
+    }
     write(&s, &rendered, args.out.as_deref(), args.force)
 }
 

@@ -51,8 +51,8 @@ pub mod wake_vtk;
 pub mod wingbeat;
 
 pub use request::{
-    render, Content, Format, FrameChoice, PictureOptions, Rendered, Request, Source, What,
-    PATH_INSTANTS, POSTURE_INSTANTS,
+    render, render_until, Content, Format, FrameChoice, PictureOptions, Rendered, Request, Source,
+    What, PATH_INSTANTS, POSTURE_INSTANTS,
 };
 
 /// An export that could not be produced: the request does not fit the
@@ -156,6 +156,9 @@ pub enum ExportError {
         /// The case asked for.
         index: usize,
     },
+    /// A signal stopped the export before anything was written.
+    #[error("export cancelled by signal; nothing was written")]
+    Cancelled,
     /// `--table` names no table of the session.
     #[error("no such table (this session's tables: {})", known.join(", "))]
     NoSuchTable {

@@ -295,6 +295,17 @@ pub fn check_format(what: What, format: Format) -> Result<(), ExportError> {
 /// Renders one export (every `what` but [`What::Tables`], which is one
 /// file per table: see [`super::tables`]).
 pub fn render(source: &Source, request: &Request) -> Result<Rendered, ExportError> {
+    render_until(source, request, &|| false)
+}
+
+/// [`render`], stopped with [`ExportError::Cancelled`] once `cancelled`
+/// says so: it is asked before each piece of a collection (a wake series'
+/// frames, the field planes), the exports that take long.
+pub fn render_until(
+    source: &Source,
+    request: &Request,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<Rendered, ExportError> {
     check_format(request.what, request.format)?;
     let info = |solution: Option<String>| {
         ExportInfo::new(
@@ -313,7 +324,7 @@ pub fn render(source: &Source, request: &Request) -> Result<Rendered, ExportErro
             "--what tables writes one file per table; use `wingbeat export`",
         )),
         What::Wake | What::WakeSeries | What::Field => {
-            wake_render::render(source.session, request, &info)
+            wake_render::render(source.session, request, &info, cancelled)
         }
         What::Postures | What::Paths => {
             let id = solution_or_default(source.results, request.solution)?;

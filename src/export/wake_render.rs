@@ -17,8 +17,14 @@ fn case_number(request: &Request) -> Result<usize, ExportError> {
 }
 
 /// Wake markers, the wake series or field planes of wake case
-/// `request.solution` (default `0`).
-pub fn render(session: &Session, request: &Request, info: InfoOf) -> Result<Rendered, ExportError> {
+/// `request.solution` (default `0`); a collection's pieces stop at
+/// `cancelled` ([`ExportError::Cancelled`]).
+pub fn render(
+    session: &Session,
+    request: &Request,
+    info: InfoOf,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<Rendered, ExportError> {
     let index = case_number(request)?;
     let info = info(Some(index.to_string()));
     let missing = || ExportError::NoWakeCase {
@@ -49,7 +55,11 @@ pub fn render(session: &Session, request: &Request, info: InfoOf) -> Result<Rend
                     info: info.clone(),
                     series,
                 })?),
-                _ => Content::Collection(wake_vtk::series_collection(&series, unstructured)),
+                _ => Content::Collection(wake_vtk::series_collection(
+                    &series,
+                    unstructured,
+                    cancelled,
+                )?),
             }
         }
         What::Wake => {
@@ -79,7 +89,7 @@ pub fn render(session: &Session, request: &Request, info: InfoOf) -> Result<Rend
                 Format::Json => Content::File(serde_json::to_vec_pretty(&fields)?),
                 Format::Vtk => Content::File(wk::fields_vtk(&fields, &title).into_bytes()),
                 Format::Vtu => Content::File(wake_vtk::fields_mesh(&fields).vtu().into_bytes()),
-                _ => Content::Collection(wake_vtk::fields_collection(&fields)),
+                _ => Content::Collection(wake_vtk::fields_collection(&fields, cancelled)?),
             }
         }
     };

@@ -19,6 +19,7 @@
 
 use super::vtk_xml::{Array, Collection, CollectionKind, Mesh, Piece, StructuredGrid};
 use super::wake::{plane_numbers, WakeMesh};
+use super::ExportError;
 use crate::wake::field::FieldGrid;
 use crate::wake::{Marker, WakeSeries, Wing};
 
@@ -61,23 +62,40 @@ pub fn wake_xml(markers: &[Marker], time_s: f64, unstructured: bool) -> Vec<u8> 
 }
 
 /// The wake at every stored frame: a `.pvd` of `frame-NNNN.vtp` (or `.vtu`).
-pub fn series_collection(series: &WakeSeries, unstructured: bool) -> Collection {
+/// `cancelled` is asked before each frame: a signal stops a long series
+/// with [`ExportError::Cancelled`].
+pub fn series_collection(
+    series: &WakeSeries,
+    unstructured: bool,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<Collection, ExportError> {
     let ext = if unstructured { "vtu" } else { "vtp" };
     let pieces = series
         .frames
         .iter()
         .enumerate()
-        .map(|(i, f)| Piece {
-            file: format!("frame-{i:04}.{ext}"),
-            bytes: wake_xml(&series.markers(f), f.time_s, unstructured),
-            name: format!("step {}", f.step),
-            time_s: f.time_s,
+        .map(|(i, f)| {
+            check(cancelled)?;
+            Ok(Piece {
+                file: format!("frame-{i:04}.{ext}"),
+                bytes: wake_xml(&series.markers(f), f.time_s, unstructured),
+                name: format!("step {}", f.step),
+                time_s: f.time_s,
+            })
         })
-        .collect();
-    Collection {
+        .collect::<Result<_, ExportError>>()?;
+    Ok(Collection {
         kind: CollectionKind::Pvd,
         pieces,
+    })
+}
+
+/// [`ExportError::Cancelled`] once `cancelled` says so.
+fn check(cancelled: &dyn Fn() -> bool) -> Result<(), ExportError> {
+    if cancelled() {
+        return Err(ExportError::Cancelled);
     }
+    Ok(())
 }
 
 /// The nodes of a grid, y fastest (m).
@@ -105,24 +123,31 @@ pub fn field_structured(g: &FieldGrid, plane: usize) -> StructuredGrid {
     }
 }
 
-/// Every grid as a block of a `.vtm`: `grid-GG.vts`.
-pub fn fields_collection(fields: &[FieldGrid]) -> Collection {
+/// Every grid as a block of a `.vtm`: `grid-GG.vts`; `cancelled` is asked
+/// before each grid.
+pub fn fields_collection(
+    fields: &[FieldGrid],
+    cancelled: &dyn Fn() -> bool,
+) -> Result<Collection, ExportError> {
     let planes = plane_numbers(fields);
     let pieces = fields
         .iter()
         .zip(&planes)
         .enumerate()
-        .map(|(i, (g, &p))| Piece {
-            file: format!("grid-{i:02}.vts"),
-            bytes: field_structured(g, p).vts().into_bytes(),
-            name: format!("plane {p} (x = {} m), phase {}", g.plane.x_m, g.phase),
-            time_s: g.time_s,
+        .map(|(i, (g, &p))| {
+            check(cancelled)?;
+            Ok(Piece {
+                file: format!("grid-{i:02}.vts"),
+                bytes: field_structured(g, p).vts().into_bytes(),
+                name: format!("plane {p} (x = {} m), phase {}", g.plane.x_m, g.phase),
+                time_s: g.time_s,
+            })
         })
-        .collect();
-    Collection {
+        .collect::<Result<_, ExportError>>()?;
+    Ok(Collection {
         kind: CollectionKind::Vtm,
         pieces,
-    }
+    })
 }
 
 /// Every grid's nodes and quads in one mesh, with `grid`, `plane`, `phase`
