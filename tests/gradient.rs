@@ -1,4 +1,4 @@
-//! `WingModel::evaluate_with_gradient` against central differences of
+//! `WingModel::evaluate_with_gradient` against differences of
 //! `WingModel::evaluate`.
 //!
 //! Each derivative is compared with the central difference `D(h)` at a step
@@ -7,8 +7,25 @@
 //! second step: `D(h) − D(2h) ≈ −3 h² y‴/6`, so `|D(h) − D(2h)|` bounds the
 //! truncation error of `D(h)` with a factor of three to spare. The
 //! tolerance is that, plus the rounding and iteration noise of a difference
-//! quotient, `2 · 1e-13 · |∂y/∂v| / h` (taken as `1e-12 |y| / h`), plus
-//! 1e-7 of the derivative's scale for the gradient's own rounding.
+//! quotient, `2 · 1e-13 · |∂y/∂v| / h` (taken as `1e-12 |y| / h` per unit
+//! of the stencil's weights), plus 1e-7 of the derivative's scale for the
+//! gradient's own rounding.
+//!
+//! # Kinks
+//!
+//! The model is only piecewise smooth: the power has `|·|` per time point
+//! (eqs 22–25), and the phase transform has a branch per time point
+//! (`model::gradient`'s module doc). Kinks lie on surfaces all over the
+//! bounds, e.g. in `T_d` wherever the bottom of the stroke falls midway
+//! between two time points, so that the elevation's central difference
+//! (eq 39) vanishes there: at `T_d = (m − 1)/(N_t − 2)`. A central
+//! difference whose stencil straddles one mixes the slopes of its two
+//! sides, however well `D(h)` and `D(2h)` agree, and is no reference. So
+//! where the central difference disagrees, the check falls back to
+//! one-sided (second-order) differences from each side at `h/10` and
+//! `h/100`, with their own error estimates: a stencil that reaches no kink
+//! then measures the derivative on its side, which is the exact gradient's
+//! (a wrong derivative matches neither side).
 
 use proptest::prelude::*;
 use wingbeat::model::*;
@@ -53,36 +70,50 @@ fn outputs(model: &WingModel, x: &Point, variant: Variant) -> [f64; 3] {
     [e.power_w, e.fx_residual_n(), e.fz_residual_n()]
 }
 
-/// Central difference of the outputs along variable `i` with step `h`;
-/// one-sided (second order) where `x ± 2h` would leave the range.
+/// Which points a difference quotient takes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Stencil {
+    /// `x ± h`; one-sided where `x ± 2h` would leave the range.
+    Central,
+    /// `x, x + h, x + 2h` (second order).
+    Forward,
+    /// `x, x − h, x − 2h` (second order).
+    Backward,
+}
+
+/// Offsets (in units of `h`) and weights of each stencil.
+const FORWARD: [(f64, f64); 3] = [(0.0, -1.5), (1.0, 2.0), (2.0, -0.5)];
+const BACKWARD: [(f64, f64); 3] = [(0.0, 1.5), (-1.0, -2.0), (-2.0, 0.5)];
+const CENTRAL: [(f64, f64); 2] = [(1.0, 0.5), (-1.0, -0.5)];
+
+/// The difference quotient of the outputs along variable `i` with step `h`,
+/// and the sum of its weights' magnitudes (for its rounding noise).
 fn difference(
     model: &WingModel,
     x: &Point,
     i: usize,
     h: f64,
     variant: Variant,
-    range: (f64, f64),
-) -> [f64; 3] {
-    let at = |d: f64| {
-        let mut p = *x;
-        p[i] += d;
-        outputs(model, &p, variant)
-    };
-    let stencil: Vec<(f64, f64)> = if x[i] - 2.0 * h < range.0 {
-        vec![(0.0, -1.5), (h, 2.0), (2.0 * h, -0.5)]
-    } else if x[i] + 2.0 * h > range.1 {
-        vec![(0.0, 1.5), (-h, -2.0), (-2.0 * h, 0.5)]
-    } else {
-        vec![(h, 0.5), (-h, -0.5)]
+    stencil: Stencil,
+) -> ([f64; 3], f64) {
+    let range = RANGES[i];
+    let weights: &[(f64, f64)] = match stencil {
+        Stencil::Central if x[i] - 2.0 * h < range.0 => &FORWARD,
+        Stencil::Central if x[i] + 2.0 * h > range.1 => &BACKWARD,
+        Stencil::Central => &CENTRAL,
+        Stencil::Forward => &FORWARD,
+        Stencil::Backward => &BACKWARD,
     };
     let mut d = [0.0; 3];
-    for (offset, weight) in stencil {
-        let y = at(offset);
+    for &(offset, weight) in weights {
+        let mut p = *x;
+        p[i] += offset * h;
+        let y = outputs(model, &p, variant);
         for o in 0..3 {
             d[o] += weight * y[o] / h;
         }
     }
-    d
+    (d, weights.iter().map(|(_, w)| w.abs()).sum())
 }
 
 const RANGES: [(f64, f64); 7] = [
@@ -120,25 +151,51 @@ fn check_variables(
     let exact = [g.power_w, g.fx_residual_n, g.fz_residual_n];
     let mut worst: f64 = 0.0;
     for &i in variables {
+        let column = [exact[0][i], exact[1][i], exact[2][i]];
+        let compare = |h: f64, stencil: Stencil| -> Option<f64> {
+            let (d1, weights) = difference(&model, &x, i, h, variant, stencil);
+            let (d2, _) = difference(&model, &x, i, 2.0 * h, variant, stencil);
+            let mut ratio: f64 = 0.0;
+            for o in 0..3 {
+                if !(d1[o].is_finite() && d2[o].is_finite()) {
+                    return None;
+                }
+                let scale = column[o].abs().max(d1[o].abs());
+                let tolerance = 3.0 * (d1[o] - d2[o]).abs()
+                    + weights * 1e-12 * y[o].abs().max(1.0) / h
+                    + 1e-7 * scale;
+                let r = (column[o] - d1[o]).abs() / tolerance;
+                if r > 1.0 {
+                    eprintln!(
+                        "{x:?} {variant} {stencil:?} h = {h:e}: output {o} ∂/∂x{i}: gradient {:e}, difference {:e} (2h: {:e}), tolerance {tolerance:e}",
+                        column[o], d1[o], d2[o]
+                    );
+                }
+                ratio = ratio.max(r);
+            }
+            Some(ratio)
+        };
         let h = STEPS[i];
-        let d1 = difference(&model, &x, i, h, variant, RANGES[i]);
-        let d2 = difference(&model, &x, i, 2.0 * h, variant, RANGES[i]);
-        for o in 0..3 {
-            let scale = exact[o][i].abs().max(d1[o].abs());
-            let tolerance =
-                3.0 * (d1[o] - d2[o]).abs() + 1e-12 * y[o].abs().max(1.0) / h + 1e-7 * scale;
-            if !(d1[o].is_finite() && d2[o].is_finite()) {
-                return None;
+        let mut ratio = compare(h, Stencil::Central)?;
+        // A kink within the stencil (module doc): one-sided from each side,
+        // nearer; the best of them.
+        if ratio > 1.0 {
+            for (h, stencil) in [
+                (h / 10.0, Stencil::Forward),
+                (h / 10.0, Stencil::Backward),
+                (h / 100.0, Stencil::Forward),
+                (h / 100.0, Stencil::Backward),
+            ] {
+                let inside = match stencil {
+                    Stencil::Forward => x[i] + 2.0 * h <= RANGES[i].1,
+                    _ => x[i] - 2.0 * h >= RANGES[i].0,
+                };
+                if inside {
+                    ratio = ratio.min(compare(h, stencil)?);
+                }
             }
-            let ratio = (exact[o][i] - d1[o]).abs() / tolerance;
-            if ratio > 1.0 {
-                eprintln!(
-                    "{x:?} {variant}: output {o} ∂/∂x{i}: gradient {:e}, difference {:e} (2h: {:e}), tolerance {tolerance:e}",
-                    exact[o][i], d1[o], d2[o]
-                );
-            }
-            worst = worst.max(ratio);
         }
+        worst = worst.max(ratio);
     }
     Some(worst)
 }
@@ -216,7 +273,7 @@ fn held_wing_gradient_is_the_held_wings() {
     let worst = (1..7)
         .map(|i| {
             let h = STEPS[i];
-            let d = difference(&model, &x, i, h, Variant::Full, RANGES[i]);
+            let (d, _) = difference(&model, &x, i, h, Variant::Full, Stencil::Central);
             let exact = [g.power_w[i], g.fx_residual_n[i], g.fz_residual_n[i]];
             (0..3)
                 .map(|o| (exact[o] - d[o]).abs() / (1e-5 * d[o].abs().max(1e-3)))
@@ -227,41 +284,34 @@ fn held_wing_gradient_is_the_held_wings() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
     #[test]
-    fn gradient_matches_central_differences_over_the_optimiser_bounds(
+    fn gradient_matches_differences_over_the_optimiser_bounds(
         f in 1.0f64..40.0, phi in 5.0f64..75.0, theta in 0.0f64..90.0, gamma in -90.0f64..0.0,
         e in 0.0f64..1.0, td in 0.3f64..0.7, v in 0.0f64..25.0,
     ) {
-        // The phase transform is piecewise in T_d: a kink where a time point
-        // n/N_t falls on the end of the downstroke (module doc of
-        // `model::gradient`); differences within their stencil of it mix
-        // the two sides.
-        let n_t = 64.0;
-        prop_assume!(((td * n_t).round() - td * n_t).abs() / n_t > 4.0 * STEPS[5]);
-        // ∂/∂T_d is left out here: it is known to be wrong in parts of the
-        // bounds (`exact_downstroke_ratio_derivative_off_away_from_table4`).
-        let worst = check_variables(
+        let worst = check(
             [f, phi, theta, gamma, e, td, v],
             Variant::Full,
             Resolution { elements: 8, timesteps: 64 },
-            &[0, 1, 2, 3, 4, 6],
         );
         prop_assume!(worst.is_some());
         prop_assert!(worst.unwrap() <= 1.0, "{worst:?}");
     }
 }
 
-/// Known bug (found by the property test above in CI, 2026-12-15): the
-/// exact ∂P/∂T_d differs from central differences by ~10 % at this point
-/// (174.4 against 159.2 W per unit T_d; the differences at h and 2h agree
-/// to 1.3 %), although T_d·N_t = 35.1 is far from a kink of the phase
-/// transform. Exact derivatives are therefore not the search's default
-/// (`search.derivatives = finite-difference`, docs/performance.md). Run
-/// with `--ignored` when working on `model::gradient`.
+/// Regression (the property test flagged it in CI, 2026-12-15, and it was
+/// taken for a wrong exact `∂P/∂T_d`): at this point the central
+/// difference of the power by `T_d` at h = 1e-5 is 159.2 W per unit
+/// against the exact 174.4, because the point is 2.1e-6 above a kink of the
+/// model, `T_d = 34/62 = (m − 1)/(N_t − 2)` with m = 35: there the bottom of
+/// the stroke lies midway between time points 34 and 36, the elevation's
+/// central difference φ̇ (eq 39) at time point 35 vanishes and `|φ̇ …|` in
+/// the rotation power (eq 22) turns. The slopes are 135.6 below and 174.4
+/// above it; the exact derivative is the one above, and the checker's
+/// one-sided fallback (module doc) finds it.
 #[test]
-#[ignore = "known bug: the exact T_d derivative is off here (docs/performance.md)"]
-fn exact_downstroke_ratio_derivative_off_away_from_table4() {
+fn central_difference_straddling_a_power_kink_in_downstroke_ratio() {
     let x = [
         25.071598242905914,
         31.632332050234744,
@@ -275,6 +325,37 @@ fn exact_downstroke_ratio_derivative_off_away_from_table4() {
         elements: 8,
         timesteps: 64,
     };
-    let worst = check_variables(x, Variant::Full, coarse, &[5]).unwrap();
+    let model = WingModel::new(&Bird::pigeon(), coarse).unwrap();
+    let kink = 34.0 / 62.0;
+    let slope = |stencil: Stencil, at: f64| {
+        let mut p = x;
+        p[5] = at;
+        difference(&model, &p, 5, 2e-7, Variant::Full, stencil).0[0]
+    };
+    let (below, above) = (
+        slope(Stencil::Backward, kink - 1e-6),
+        slope(Stencil::Forward, kink + 1e-6),
+    );
+    assert!(x[5] - kink > 0.0 && x[5] - kink < 3e-6, "{}", x[5] - kink);
+    // The kink: the slopes of its two sides.
+    assert!((below - 135.6).abs() < 0.1, "below the kink: {below}");
+    assert!((above - 174.4).abs() < 0.1, "above the kink: {above}");
+    // The central difference at the property test's step straddles it.
+    let (central, _) = difference(&model, &x, 5, STEPS[5], Variant::Full, Stencil::Central);
+    assert!((central[0] - 159.2).abs() < 0.1, "{}", central[0]);
+    // The exact derivative is the slope on the point's side, and every
+    // derivative passes the checker.
+    let (k, c) = split(&x);
+    let options = EvalOptions {
+        momentum_tolerance_ms: 1e-13,
+        ..EvalOptions::default()
+    };
+    let (_, g) = model.evaluate_with_gradient(&k, &c, &options).unwrap();
+    assert!(
+        (g.power_w[5] - above).abs() < 1e-3 * above,
+        "{}",
+        g.power_w[5]
+    );
+    let worst = check(x, Variant::Full, coarse).unwrap();
     assert!(worst <= 1.0, "{worst}");
 }

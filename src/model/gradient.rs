@@ -36,6 +36,17 @@
 //! model holds the wing at `τ = 0` (a different branch from any `f > 0`, so
 //! the value jumps there): the gradient is the held wing's, `∂/∂f = 0`.
 //!
+//! Inside the ranges the power is only piecewise smooth: wherever a factor
+//! of a `|·|` passes through zero at a time point as the variables change,
+//! it has a kink, and the gradient is the ordinary derivative on the side
+//! the point is on (a one-sided derivative of the whole). For example in
+//! `T_d`, the elevation's central difference `φ̇` (eq 39) at time point `m`
+//! vanishes where the bottom of the stroke lies midway between time points
+//! `m − 1` and `m + 1`, at `T_d = (m − 1)/(N_t − 2)`; central differences
+//! whose stencil straddles such a kink mix the two sides
+//! (`tests/gradient.rs`). Minima of the power often lie on kinks, which is
+//! why the optimiser's refinement takes central differences (`study::run`).
+//!
 //! A zero factor "to rounding" is one below `4ε` times the magnitudes its
 //! central difference subtracts (for the muscle torque and force, plus `4ε`
 //! of the aerodynamic term): in the inertia-only variant `I φ̈` and `m_w ÿ2`
