@@ -18,10 +18,10 @@ use crate::optimise::QpMethod;
 #[serde(rename_all = "kebab-case")]
 pub enum Derivatives {
     /// Exact, from the model's dual-number gradient
-    /// ([`crate::model::WingModel::evaluate_with_gradient`]).
+    /// ([`crate::model::WingModel::evaluate_with_gradient`]), in the search.
     Exact,
-    /// Finite differences (forward in the search, central in the
-    /// refinement), the method before the exact gradient.
+    /// Forward finite differences in the search, the method before the
+    /// exact gradient. (The refinement takes central differences either way.)
     FiniteDifference,
 }
 
@@ -52,13 +52,11 @@ pub struct SearchMethod {
 }
 
 impl Default for SearchMethod {
-    /// Finite differences, the active-set QP, early stopping. Exact
-    /// derivatives are not the default: on `cruise-speed-sweep` at 4 m/s
-    /// with 2 mesh points per variable they miss the global minimum
-    /// (52.74 W) that finite differences find (docs/performance.md).
+    /// Exact derivatives in the search (the refinement always takes central
+    /// differences, `study::run`), the active-set QP, early stopping.
     fn default() -> Self {
         SearchMethod {
-            derivatives: Derivatives::FiniteDifference,
+            derivatives: Derivatives::Exact,
             qp: QpMethod::ActiveSet,
             early_stop: true,
         }

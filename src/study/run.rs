@@ -14,6 +14,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use super::error::{BirdError, StudyError};
 use super::flight::FlightProblem;
+use super::method::Derivatives;
 use super::multistart::{
     distinct_candidates, max_distance, run_starts, start_mesh, Progress, RunOutcome, SearchSettings,
 };
@@ -100,6 +101,20 @@ impl PointPlan {
             spec.model,
         )
         .with_derivatives(spec.search.derivatives)
+    }
+
+    /// The problem of the final refinement: at the final resolution, always
+    /// with (central) finite differences, whatever the search's derivatives.
+    /// A minimum of the piecewise-smooth power often lies on kinks of its
+    /// `|·|` terms (eqs 22–25), where the exact gradient is one side's and
+    /// its projected KKT residual stays above the tolerance (the 52.74 W
+    /// minimum of `cruise-speed-sweep` at 4 m/s: one-sided slopes differing
+    /// by ~0.2 per scaled variable in f, Θ and γ); central differences
+    /// straddle the kink and certify it, as they did before exact
+    /// derivatives (docs/performance.md).
+    fn refinement_problem(&self) -> FlightProblem<'_> {
+        self.problem(&self.final_model)
+            .with_derivatives(Derivatives::FiniteDifference)
     }
 }
 
@@ -319,7 +334,7 @@ impl Refiner<'_> {
         if cancelled() {
             return Err(StudyError::Cancelled);
         }
-        let problem = plan.problem(&plan.final_model);
+        let problem = plan.refinement_problem();
         let quiet = |_: usize, _: Option<f64>| {};
         let outcomes = run_starts(
             &problem,
