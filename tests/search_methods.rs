@@ -1,10 +1,9 @@
-//! The default search (exact derivatives, the active-set QP and early
-//! stopping) finds the same minima as the methods before it
+//! The default search (the active-set QP and early stopping, with finite
+//! differences) finds the same minima as the methods before it
 //! (`search.derivatives=finite-difference`, `search.qp=clarabel`,
 //! `search.early_stop=false`) on the chapter-5 studies at reduced settings,
-//! among them `cruise-speed-sweep` at 4 m/s, whose 52.74 W minimum lies on
-//! kinks of the power (docs/performance.md), and its results are
-//! bit-identical for any number of threads.
+//! and its results are bit-identical for any number of threads
+//! (docs/performance.md).
 
 use std::sync::atomic::AtomicBool;
 use wingbeat::model::Variable;

@@ -52,11 +52,15 @@ pub struct SearchMethod {
 }
 
 impl Default for SearchMethod {
-    /// Exact derivatives in the search (the refinement always takes central
-    /// differences, `study::run`), the active-set QP, early stopping.
+    /// Finite differences, the active-set QP, early stopping. Exact
+    /// derivatives (in the search; the refinement always takes central
+    /// differences, `study::run`) are not the default: they find the same
+    /// minima on min-power-cruise and cruise-speed-sweep at defaults, but
+    /// on the downstroke-ratio study's "T_d free" part at 12 m/s
+    /// (`tests/studies.rs`) no solution (docs/performance.md).
     fn default() -> Self {
         SearchMethod {
-            derivatives: Derivatives::Exact,
+            derivatives: Derivatives::FiniteDifference,
             qp: QpMethod::ActiveSet,
             early_stop: true,
         }
