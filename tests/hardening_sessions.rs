@@ -27,19 +27,22 @@ fn run_in(home: &Path, dir: &Path, extra: &[&str]) -> Output {
     wingbeat(home, &args)
 }
 
-fn resume(home: &Path, dir: &Path) -> Output {
+fn resume_args(dir: &Path) -> Vec<String> {
     let session = dir.display().to_string();
-    wingbeat(
-        home,
-        &[
-            "run",
-            "cruise-speed-sweep",
-            "--resume",
-            "--session",
-            &session,
-            "--json",
-        ],
-    )
+    [
+        "run",
+        "cruise-speed-sweep",
+        "--resume",
+        "--session",
+        &session,
+        "--json",
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+fn resume(home: &Path, dir: &Path) -> Output {
+    wingbeat(home, &resume_args(dir))
 }
 
 /// A pid no process has (a child that has been reaped).
@@ -94,6 +97,43 @@ fn two_resumes_at_once_both_ran() {
     drop(held);
     let resumed = json(&resume(&home, &dir));
     assert_eq!(resumed["points"].as_array().unwrap().len(), 3);
+    assert_eq!(manifest(&dir)["status"], "finished");
+}
+
+/// Issue 18 item 4, as probed: two `--resume` started together. The
+/// session's checkpoints are removed so the work takes seconds; exactly one
+/// resume runs it, the other is refused (exit 2) naming the holder's pid —
+/// by its lock, or by its heartbeat when it plans after the winner started.
+#[test]
+fn two_resumes_started_together_both_ran() {
+    let home = home("hardening", "resume-race");
+    let (dir, _) = interrupted_session(&home, "s");
+    std::fs::remove_dir_all(dir.join("checkpoints")).unwrap();
+    let start = || {
+        std::process::Command::new(cli_support::bin())
+            .args(resume_args(&dir))
+            .env("WINGBEAT_HOME", &home)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (start(), start());
+    let pids = [a.id(), b.id()];
+    let outs = [a.wait_with_output().unwrap(), b.wait_with_output().unwrap()];
+    let codes: Vec<_> = outs.iter().map(|o| o.status.code()).collect();
+    let ran = codes.iter().position(|c| *c == Some(0));
+    let refused = codes.iter().position(|c| *c == Some(2));
+    let (Some(ran), Some(refused)) = (ran, refused) else {
+        panic!("exit codes {codes:?}: exactly one must run and one be refused");
+    };
+    let err = String::from_utf8_lossy(&outs[refused].stderr);
+    assert!(
+        (err.contains("being worked on") || err.contains("still running"))
+            && err.contains(&format!("pid {}", pids[ran])),
+        "{err}"
+    );
+    assert_eq!(json(&outs[ran])["points"].as_array().unwrap().len(), 3);
     assert_eq!(manifest(&dir)["status"], "finished");
 }
 
@@ -368,4 +408,79 @@ fn sessions_failed_on_a_read_only_home() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(text.contains("no sessions"), "{text}");
+}
+
+/// Issue 18 item 10: a wake whose memory is far beyond the machine's
+/// (10⁸ releases of 256 points) started and ran until it died. It is
+/// refused before a session exists, naming its settings and the limit.
+#[test]
+fn a_wake_far_beyond_the_machines_memory_started_anyway() {
+    let home = home("hardening", "too-big");
+    let sets = [
+        "wake.control_points=256",
+        "wake.steps_per_beat=100000",
+        "wake.releases_per_beat=100000",
+        "wake.beats=1000",
+    ];
+    let err = failure(
+        &wingbeat(&home, &run_args("wake-min-power-cruise", &sets, &[])),
+        2,
+    );
+    for needle in [
+        "cannot fit in memory",
+        "wake.control_points = 256",
+        "wake.steps_per_beat = 100000",
+        "wake.releases_per_beat = 100000",
+        "wake.beats = 1000",
+        "GiB available (",
+    ] {
+        assert!(err.contains(needle), "{needle:?} in {err}");
+    }
+    assert_eq!(sessions_in(&home), 0, "no session was created");
+}
+
+/// A big but feasible wake (10⁵ steps per beat) says its estimate before
+/// it starts: read from its stderr, then the run is cancelled.
+#[test]
+fn a_big_wake_says_its_estimate_before_it_starts() {
+    use std::io::{BufRead, BufReader};
+    use std::process::{Command, Stdio};
+    let home = home("hardening", "big");
+    let mut child = Command::new(cli_support::bin())
+        .args(run_args(
+            "wake-min-power-cruise",
+            &["wake.steps_per_beat=100000"],
+            &["--json"],
+        ))
+        .env("WINGBEAT_HOME", &home)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let stderr = BufReader::new(child.stderr.take().unwrap());
+    let (tx, rx) = std::sync::mpsc::channel();
+    let reader = std::thread::spawn(move || {
+        for line in stderr.lines().map_while(Result::ok) {
+            let _ = tx.send(line);
+        }
+    });
+    let note = loop {
+        match rx.recv_timeout(std::time::Duration::from_secs(120)) {
+            Ok(line) if line.contains("a big run") => break line,
+            Ok(_) => {}
+            Err(e) => {
+                let _ = child.kill();
+                panic!("no estimate on stderr: {e}");
+            }
+        }
+    };
+    // SAFETY: a signal to the child this test started.
+    unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGTERM) };
+    child.wait().unwrap();
+    reader.join().unwrap();
+    assert!(
+        note.contains("vortex-pair evaluations") && note.contains("300000 time steps"),
+        "{note}"
+    );
+    assert!(note.contains("GiB of memory"), "{note}");
 }
