@@ -1,6 +1,7 @@
 //! The default search (the active-set QP and early stopping, with finite
 //! differences) finds the same minima as the methods before it
-//! (`search.qp=clarabel`, `search.early_stop=false`) on the chapter-5 studies at reduced settings,
+//! (`search.derivatives=finite-difference`, `search.qp=clarabel`,
+//! `search.early_stop=false`) on the chapter-5 studies at reduced settings,
 //! and its results are bit-identical for any number of threads
 //! (docs/performance.md).
 
