@@ -256,22 +256,14 @@ fn a_merge_stops_within_a_second_of_sigterm_while_refining() {
     assert_cancelled_resumable(&merged, run.signal(libc::SIGTERM));
 }
 
-/// The hidden directory under `out` where a running export of `stem`'s
-/// pieces puts them, once it holds a piece.
-fn staged_piece(out: &Path, stem: &str) -> Option<PathBuf> {
-    let prefix = format!(".{stem}.tmp.");
-    std::fs::read_dir(out)
-        .ok()?
-        .flatten()
-        .find(|e| e.file_name().to_string_lossy().starts_with(&prefix))
-        .filter(|e| std::fs::read_dir(e.path()).is_ok_and(|mut d| d.next().is_some()))
-        .map(|e| e.path())
-}
-
 /// Every file under `dir`, recursively, in order.
 fn files_under(dir: &Path) -> Vec<PathBuf> {
     let mut files = Vec::new();
-    for entry in std::fs::read_dir(dir).unwrap().flatten() {
+    // A directory removed while it is read (the export's own) holds nothing.
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return files;
+    };
+    for entry in entries.flatten() {
         let path = entry.path();
         if path.is_dir() {
             files.extend(files_under(&path));
@@ -312,7 +304,8 @@ fn a_signal_killed_an_export_and_left_temporary_files_and_half_a_collection() {
             .collect();
         let mut export = start(&home, &args);
         let deadline = Instant::now() + REACH_WITHIN;
-        while staged_piece(&out, "f").is_none() {
+        // Writing has begun once any file under `out` is new.
+        while files_under(&out) == before {
             if let Some(status) = export.child.try_wait().unwrap() {
                 panic!("export ended ({status}) before writing its pieces");
             }
@@ -329,7 +322,6 @@ fn a_signal_killed_an_export_and_left_temporary_files_and_half_a_collection() {
         assert_eq!(files_under(&out), before, "a file was left or removed");
         assert_eq!(std::fs::read_to_string(&index).unwrap(), "old index\n");
         assert_eq!(std::fs::read_to_string(&old_piece).unwrap(), "old piece\n");
-        assert!(staged_piece(&out, "f").is_none());
         assert_eq!(
             std::fs::read_dir(&out).unwrap().count(),
             2,
