@@ -3,7 +3,9 @@
 //! unsharded run. Needs `sinfo`/`sbatch` and a cluster that takes jobs
 //! (`.ci/slurm-up` starts a single-node one). The scripts are written into
 //! a directory with a space, a quote, `%` and `#`, with `--account`,
-//! `--sbatch-arg` and `--setup`, so the real sbatch reads the quoting. Without SLURM the test says
+//! `--qos`, `--mem`, `--constraint` (the node feature `.ci/slurm-up`
+//! declares: an unknown one is refused by sbatch), `--sbatch-arg` and
+//! `--setup`, so the real sbatch reads the quoting and the options. Without SLURM the test says
 //! so loudly and passes — unless `WINGBEAT_REQUIRE_SLURM=1` (set by
 //! `.ci/run`), when it fails.
 
@@ -83,7 +85,9 @@ fn a_job_array_of_shards_and_its_merge_equal_the_unsharded_run() {
         args.extend(["--set".to_string(), s.to_string()]);
     }
     // A directory sbatch and bash must both read quoted (issue 18 item 1),
-    // an account, a further option and a set-up line run in every job.
+    // an account, a QoS, memory, a node feature, a further option and a
+    // set-up line run in every job; the set-up line records the memory
+    // SLURM granted (SLURM_MEM_PER_NODE, in MB).
     let dir = h.join("clus ter 'q' %a #1");
     let setup_log = h.join("setup.log");
     args.extend(
@@ -94,6 +98,12 @@ fn a_job_array_of_shards_and_its_merge_equal_the_unsharded_run() {
             "00:05:00",
             "--account",
             "wingbeat-test",
+            "--qos",
+            "normal",
+            "--mem",
+            "200M",
+            "--constraint",
+            "wingbeat-ci",
             "--sbatch-arg=--comment=wingbeat test # 1",
             "--submit",
             "--json",
@@ -105,7 +115,7 @@ fn a_job_array_of_shards_and_its_merge_equal_the_unsharded_run() {
     args.push(dir.display().to_string());
     args.push("--setup".into());
     args.push(format!(
-        "echo \"setup ${{SLURM_ARRAY_TASK_ID:-merge}}\" >> '{}'",
+        "echo \"setup ${{SLURM_ARRAY_TASK_ID:-merge}} mem ${{SLURM_MEM_PER_NODE:-none}}\" >> '{}'",
         setup_log.display()
     ));
     let submitted = json(&wingbeat(&h, &args));
@@ -145,8 +155,14 @@ fn a_job_array_of_shards_and_its_merge_equal_the_unsharded_run() {
     setup.sort();
     assert_eq!(
         setup,
-        ["setup 0", "setup 1", "setup 2", "setup 3", "setup merge"],
-        "the --setup line runs in every task and the merge"
+        [
+            "setup 0 mem 200",
+            "setup 1 mem 200",
+            "setup 2 mem 200",
+            "setup 3 mem 200",
+            "setup merge mem 200"
+        ],
+        "the --setup line runs in every task and the merge, with the --mem SLURM granted"
     );
     assert!(
         log_dir.join("merge.out").is_file(),
