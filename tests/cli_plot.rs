@@ -2,7 +2,9 @@
 //! (run here by `wingbeat run`, small settings) and of a stored wake is a
 //! well-formed SVG (parsed by Python's XML parser) of a paper column's width,
 //! with the axis labels, units, legend entries and series the figure
-//! promises; bad requests exit 2 naming what is wrong.
+//! promises, and a valid PNG (decoded by the `png` crate) of that size at
+//! 300 dpi with its text and series drawn; bad requests and figures a
+//! session cannot give exit 2 naming what is allowed.
 
 mod cli_support;
 mod readers;
@@ -11,7 +13,7 @@ mod tui_support;
 use std::path::{Path, PathBuf};
 
 use cli_support::{json, stdout_ok, wingbeat, SMALL_SWEEP};
-use tui_support::{Home, FINISHED, WAKE};
+use tui_support::{Home, FINISHED, SCAN, WAKE};
 
 /// A home with [`SMALL_SWEEP`] run by `wingbeat run`; the session's id.
 fn sweep_home() -> (Home, String) {
@@ -160,34 +162,240 @@ fn the_wake_figure_colours_every_marker_by_its_circulation() {
     parse_svgs(&[&path]);
 }
 
+/// A decoded PNG: its size, its resolution (pixels per metre) and its
+/// 8-bit RGB pixels, row by row.
+struct Png {
+    width: usize,
+    height: usize,
+    per_metre: Option<u32>,
+    rgb: Vec<u8>,
+}
+
+fn decode_png(bytes: &[u8]) -> Png {
+    let mut reader = png::Decoder::new(std::io::Cursor::new(bytes))
+        .read_info()
+        .expect("a valid PNG header");
+    let per_metre = reader.info().pixel_dims.and_then(|d| {
+        assert_eq!(d.xppu, d.yppu, "square pixels");
+        (d.unit == png::Unit::Meter).then_some(d.xppu)
+    });
+    let mut rgb = vec![0; reader.output_buffer_size().unwrap()];
+    let frame = reader.next_frame(&mut rgb).expect("valid PNG data");
+    assert_eq!(frame.color_type, png::ColorType::Rgb);
+    assert_eq!(frame.bit_depth, png::BitDepth::Eight);
+    rgb.truncate(frame.buffer_size());
+    Png {
+        width: frame.width as usize,
+        height: frame.height as usize,
+        per_metre,
+        rgb,
+    }
+}
+
+impl Png {
+    /// Pixels of rows `rows` and columns `cols` for which `test` holds.
+    fn count(
+        &self,
+        rows: std::ops::Range<usize>,
+        cols: std::ops::Range<usize>,
+        test: impl Fn([u8; 3]) -> bool,
+    ) -> usize {
+        rows.flat_map(|y| cols.clone().map(move |x| (y, x)))
+            .filter(|&(y, x)| {
+                let i = 3 * (y * self.width + x);
+                test([self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]])
+            })
+            .count()
+    }
+
+    /// Dark pixels (text, axes) in a region.
+    fn dark(&self, rows: std::ops::Range<usize>, cols: std::ops::Range<usize>) -> usize {
+        self.count(rows, cols, |[r, g, b]| r < 100 && g < 100 && b < 100)
+    }
+}
+
+/// A coloured pixel: a series (lines, bands, markers are in colour; text,
+/// axes and grid are black or grey on white).
+fn coloured([r, g, b]: [u8; 3]) -> bool {
+    r.max(g).max(b) - r.min(g).min(b) > 60
+}
+
+/// Every figure kind as PNG, drawn with the font bundled in the program
+/// (no system font is asked for): a valid 8-bit RGB PNG at 300 dpi of the
+/// SVG's size in inches (504 px at 144 px/in = 3.5 in = 1050 px), its
+/// resolution in the pHYs chunk, with text in the title band and the axis
+/// label bands, and the series drawn. Not pixel-exact.
 #[test]
-fn a_figure_the_session_cannot_give_and_a_png_path_exit_2() {
-    let h = Home::with_fixtures();
-    let out = wingbeat(h.dir.path(), &["plot", FINISHED, "--what", "power-curve"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains(
-            "wingbeat plot --what power-curve: study min-power-cruise has no fixed-speed points"
-        ),
-        "{err}"
-    );
-    let png = h.dir.path().join("curve.png");
-    let out = wingbeat(
-        h.dir.path(),
-        &[
+fn every_figure_as_png_has_its_size_text_and_series() {
+    let (h, id) = sweep_home();
+    let wake = Home::with_wake();
+    let dir = h.dir.path();
+    // (home, session, figure, --solution, SVG size in px)
+    let figures = [
+        (&h, id.as_str(), "power-curve", None, (504, 406)),
+        (&h, &id, "speed-kinematics", None, (1008, 1162)),
+        (&h, &id, "envelopes", None, (1008, 1162)),
+        (&h, &id, "histories", Some("1.1"), (504, 1162)),
+        (&h, &id, "wingbeat", Some("1.1"), (504, 1162)),
+        (&wake, WAKE, "wake", None, (504, 784)),
+    ];
+    for (home, session, what, solution, svg_px) in figures {
+        let out = dir.join(format!("{what}.png"));
+        let mut args = vec![
             "plot",
-            FINISHED,
+            session,
             "--what",
-            "wingbeat",
+            what,
             "--out",
-            png.to_str().unwrap(),
-        ],
+            out.to_str().unwrap(),
+        ];
+        if let Some(s) = solution {
+            args.extend(["--solution", s]);
+        }
+        let printed = stdout_ok(&wingbeat(home.dir.path(), &args));
+        assert_eq!(printed, out.display().to_string());
+        let png = decode_png(&std::fs::read(&out).unwrap());
+        let px = |n: usize| (n as f64 * 300.0 / 144.0).round() as usize;
+        assert_eq!(
+            (png.width, png.height),
+            (px(svg_px.0), px(svg_px.1)),
+            "{what}"
+        );
+        assert_eq!(png.per_metre, Some(11811), "{what}: 300 dpi = 11811 px/m");
+        let (w, hgt) = (png.width, png.height);
+        // The title (the figure's 28 px band at the top) is text only.
+        let title = png.dark(0..px(28), 0..w);
+        assert!(title > 200, "{what}: title band has {title} dark pixels");
+        // The x-axis label and numbers of the bottom panel (its lowest
+        // 40 px, above the 8 px margin), the y-axis label and numbers (the
+        // leftmost 58 px after the margin).
+        let x_axis = png.dark(hgt - px(48)..hgt - px(8), px(66)..w - px(8));
+        assert!(x_axis > 200, "{what}: x-axis band has {x_axis} dark pixels");
+        let y_axis = png.dark(px(28)..hgt - px(48), px(8)..px(66));
+        assert!(y_axis > 200, "{what}: y-axis band has {y_axis} dark pixels");
+        let series = png.count(px(28)..hgt, 0..w, coloured);
+        assert!(series > 500, "{what}: {series} pixels of its series");
+        let meta: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(out.with_file_name(format!("{what}.png.meta.json"))).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(meta["info"]["what"], format!("plot {what}"));
+        assert_eq!(meta["info"]["format"], "png");
+    }
+
+    // --dpi keeps the printed size; --format png picks the default path;
+    // `--out -` takes a PNG too.
+    let power_curve_png = |extra: &[&str]| {
+        let mut args = vec![
+            "plot",
+            id.as_str(),
+            "--what",
+            "power-curve",
+            "--format",
+            "png",
+        ];
+        args.extend(extra);
+        wingbeat(dir, &args)
+    };
+    let out = power_curve_png(&["--dpi", "150"]);
+    let path = PathBuf::from(stdout_ok(&out));
+    assert!(
+        path.ends_with("exports/plot-power-curve.png"),
+        "{}",
+        path.display()
     );
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("give a path ending in .svg"), "{err}");
-    assert!(!png.exists());
-    let out = wingbeat(h.dir.path(), &["plot", FINISHED, "--what", "wake"]);
-    assert_eq!(out.status.code(), Some(2));
+    let png = decode_png(&std::fs::read(&path).unwrap());
+    assert_eq!((png.width, png.height), (525, 423));
+    assert_eq!(png.per_metre, Some(5906));
+    let out = power_curve_png(&["--out", "-"]);
+    assert!(out.status.success());
+    assert_eq!(decode_png(&out.stdout).width, 1050);
+}
+
+#[test]
+fn bad_figure_outputs_exit_2_naming_what_is_allowed() {
+    let h = Home::with_fixtures();
+    let dir = h.dir.path();
+    let file = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let (pdf, svg, png) = (file("curve.pdf"), file("curve.svg"), file("curve.png"));
+    let contradicts = format!("--format png contradicts --out {svg} (a .svg file)");
+    let cases: [(Vec<&str>, &str); 5] = [
+        (vec!["--out", &pdf], "give a path ending in .svg or .png"),
+        (vec!["--format", "png", "--out", &svg], &contradicts),
+        (vec!["--dpi", "300"], "--dpi applies to PNG figures"),
+        (
+            vec!["--format", "png", "--dpi", "10"],
+            "--dpi 10 is out of range (allowed: 72–1200",
+        ),
+        (
+            vec!["--out", &png, "--dpi", "5000"],
+            "--dpi 5000 is out of range",
+        ),
+    ];
+    for (extra, want) in cases {
+        let mut args = vec!["plot", FINISHED, "--what", "wingbeat"];
+        args.extend(&extra);
+        let out = wingbeat(dir, &args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(err.contains(want), "{extra:?}: {err}");
+    }
+    for file in ["curve.pdf", "curve.svg", "curve.png"] {
+        assert!(!dir.join(file).exists(), "{file}");
+        assert!(!h.session_dir(FINISHED).join("exports").join(file).exists());
+    }
+}
+
+/// Each session kind gives the figures that make sense for it, and a
+/// figure it cannot give exits 2 saying why and naming those it gives: a
+/// single-point optimisation its solution's histories and wingbeat, a wake
+/// study its wake, a scan none.
+#[test]
+fn a_figure_the_session_cannot_give_exits_2_naming_the_figures_it_gives() {
+    let h = Home::with_fixtures();
+    h.wake();
+    h.scan();
+    let cases = [
+        (
+            FINISHED,
+            "power-curve",
+            "wingbeat plot --what power-curve: study min-power-cruise has no fixed-speed points \
+             (it needs a speed sweep); this session's figures: histories, wingbeat",
+        ),
+        (
+            FINISHED,
+            "wake",
+            "wingbeat plot --what wake: study min-power-cruise is not a wake study; this \
+             session's figures: histories, wingbeat",
+        ),
+        (
+            WAKE,
+            "wingbeat",
+            "wingbeat plot --what wingbeat: study wake-convergence has no solution (it needs an \
+             optimisation); this session's figures: wake",
+        ),
+        (
+            WAKE,
+            "envelopes",
+            "study wake-convergence has no fixed-speed points (it needs a speed sweep); this \
+             session's figures: wake",
+        ),
+        (
+            SCAN,
+            "histories",
+            "study pronation-scan has no solution (it needs an optimisation); this session gives \
+             no figure (`wingbeat export --what tables` writes its tables)",
+        ),
+    ];
+    for (session, what, want) in cases {
+        let out = wingbeat(h.dir.path(), &["plot", session, "--what", what]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{session} {what}: {err}");
+        assert!(err.contains(want), "{session} {what}: {err}");
+    }
+    // And those it names it gives.
+    for what in ["histories", "wingbeat"] {
+        stdout_ok(&wingbeat(h.dir.path(), &["plot", FINISHED, "--what", what]));
+    }
+    stdout_ok(&wingbeat(h.dir.path(), &["plot", WAKE, "--what", "wake"]));
 }

@@ -319,6 +319,22 @@ fn export_writes_through_the_export_renderer() {
     assert!(app.overlay.is_none());
 }
 
+/// `wingbeat ARGS --out OUT` in `home`, which must succeed.
+fn cli_export(home: &Home, args: &[&str], out: &std::path::Path) {
+    let cli = std::process::Command::new(env!("CARGO_BIN_EXE_wingbeat"))
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .env("WINGBEAT_HOME", home.dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        cli.status.success(),
+        "{}",
+        String::from_utf8_lossy(&cli.stderr)
+    );
+}
+
 /// The dialog's kinematics and forces are the histories the run stored in
 /// the session, not a re-evaluation of the model in the workbench: the
 /// fixture's stored histories are made-up sinusoids, and the file holds
@@ -352,17 +368,10 @@ fn export_of_forces_is_the_stored_histories() {
         65,
         "64 stored time points and a header"
     );
-    let cli = std::process::Command::new(env!("CARGO_BIN_EXE_wingbeat"))
-        .args(["export", FINISHED, "--what", "forces", "--solution", "0.1"])
-        .arg("--out")
-        .arg(home.dir.path().join("cli.csv"))
-        .env("WINGBEAT_HOME", home.dir.path())
-        .output()
-        .unwrap();
-    assert!(
-        cli.status.success(),
-        "{}",
-        String::from_utf8_lossy(&cli.stderr)
+    cli_export(
+        &home,
+        &["export", FINISHED, "--what", "forces", "--solution", "0.1"],
+        &home.dir.path().join("cli.csv"),
     );
     assert_eq!(
         std::fs::read_to_string(home.dir.path().join("cli.csv")).unwrap(),
@@ -598,4 +607,100 @@ fn a_narrow_sessions_table_dropped_the_name_column() {
         screen.contains(&shown),
         "rows must show their names:\n{screen}"
     );
+}
+
+/// The export dialog of a wake study offers what the session gives — its
+/// wake, wake series, field planes and the wake figure, nothing of a
+/// solution — each in the formats `wingbeat export` / `wingbeat plot`
+/// write it in, and writes every file of the export (a collection's pieces,
+/// its index, the sidecar) as the command line does, byte for byte.
+#[test]
+fn export_dialog_of_a_wake_study_offers_and_writes_the_wake() {
+    let home = Home::with_wake();
+    let mut app = home.app();
+    app.open_results(home.session_dir(WAKE), WAKE);
+    press(&mut app, KeyCode::Char('e'));
+    let dialog = |app: &wingbeat::tui::App| match &app.overlay {
+        Some(Overlay::Export(d)) => d.clone(),
+        other => panic!("no export dialog: {other:?} {:?}", app.message),
+    };
+    let d = dialog(&app);
+    let labels: Vec<String> = d.items.iter().map(|i| i.label()).collect();
+    assert_eq!(labels, ["wake", "wake-series", "field", "plot:wake"]);
+    let screen = render(&app, 120, 40, &home);
+    for shown in [
+        "wake  wake-series  field  plot:wake",
+        "CSV  JSON  VTK  VTP  VTU",
+        "case",
+        "exports/wake-0.csv",
+    ] {
+        assert!(screen.contains(shown), "{shown}:\n{screen}");
+    }
+    let exports = home.session_dir(WAKE).join("exports");
+    // (items to the right, formats to the right, file written, --what, --format)
+    let cases = [
+        (0, 4, "wake-0.vtu", "wake", "vtu"),
+        (1, 2, "wake-series-0.pvd", "wake-series", "vtp"),
+        (2, 4, "field-0.vtm", "field", "vts"),
+    ];
+    for (item, format, file, what, cli_format) in cases {
+        press(&mut app, KeyCode::Char('e'));
+        for _ in 0..item {
+            press(&mut app, KeyCode::Right);
+        }
+        press(&mut app, KeyCode::Down);
+        for _ in 0..format {
+            press(&mut app, KeyCode::Right);
+        }
+        assert!(
+            dialog(&app).path.ends_with(&format!("exports/{file}")),
+            "{}",
+            dialog(&app).path
+        );
+        press(&mut app, KeyCode::Enter);
+        assert!(app.overlay.is_none(), "{what}: {:?}", dialog(&app).error);
+        let (msg, kind) = app.message.clone().unwrap();
+        assert_eq!(kind, MessageKind::Ok, "{msg}");
+        assert!(msg.ends_with(file), "{msg}");
+        let path = exports.join(file);
+        let tui = std::fs::read(&path).unwrap();
+        assert!(path.with_file_name(format!("{file}.meta.json")).exists());
+        let cli_out = home.dir.path().join(file);
+        cli_export(
+            &home,
+            &["export", WAKE, "--what", what, "--format", cli_format],
+            &cli_out,
+        );
+        let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+        assert_eq!(
+            text(&std::fs::read(&cli_out).unwrap()),
+            text(&tui),
+            "{what}"
+        );
+    }
+    // The series' pieces and the field's blocks are beside their index.
+    let frames = std::fs::read_dir(exports.join("wake-series-0"))
+        .unwrap()
+        .count();
+    assert!(frames > 1, "{frames} frames");
+    assert!(exports.join("field-0").is_dir());
+
+    // The wake figure as PNG (SVG first, PNG second).
+    press(&mut app, KeyCode::Char('e'));
+    for _ in 0..3 {
+        press(&mut app, KeyCode::Right);
+    }
+    let screen = render(&app, 120, 40, &home);
+    assert!(screen.contains("SVG  PNG"), "{screen}");
+    press(&mut app, KeyCode::Down);
+    press(&mut app, KeyCode::Right);
+    press(&mut app, KeyCode::Enter);
+    let (msg, kind) = app.message.clone().unwrap();
+    assert_eq!(kind, MessageKind::Ok, "{msg}");
+    let png = std::fs::read(exports.join("plot-wake-0.png")).unwrap();
+    let reader = png::Decoder::new(std::io::Cursor::new(png.as_slice()))
+        .read_info()
+        .unwrap();
+    // Two panels of a paper column at 300 dpi (504 × 784 px at 144 px/in).
+    assert_eq!((reader.info().width, reader.info().height), (1050, 1633));
 }

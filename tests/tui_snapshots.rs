@@ -262,6 +262,11 @@ fn export_dialog_and_help() {
     press(&mut app, KeyCode::Right);
     snap("export_dialog_kinematics_json", &home, &app);
     press(&mut app, KeyCode::Esc);
+    let wake_home = Home::with_wake();
+    let mut wake = open(&wake_home, WAKE);
+    press(&mut wake, KeyCode::Char('e'));
+    snap("export_dialog_wake", &wake_home, &wake);
+    press(&mut wake, KeyCode::Esc);
     press(&mut app, KeyCode::Char('?'));
     snap("help_overlay", &home, &app);
 }

@@ -104,6 +104,7 @@ fn export_code(e: &ExportError) -> i32 {
         | ExportError::Draw(_) => FAILURE,
         ExportError::Unsupported(_)
         | ExportError::Instants { .. }
+        | ExportError::Dpi { .. }
         | ExportError::NoSolution
         | ExportError::Solution(_)
         | ExportError::NoStoredHistories { .. }

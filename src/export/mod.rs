@@ -30,12 +30,14 @@
 //! | [`vtk`] | legacy VTK building blocks |
 //! | [`vtk_xml`] | VTK XML files and collections |
 //! | [`number`] | numbers in CSV cells |
-//! | [`plot`] | `wingbeat plot`: a figure of a session as an SVG file |
+//! | [`plot`] | `wingbeat plot`: a figure of a session as an SVG or PNG file |
 //! | [`figure`] | the figures as data (panels, series, axis labels) |
 //! | [`figure_svg`] | a figure drawn as SVG (`plotters`) |
+//! | [`figure_png`] | that SVG rasterised as PNG (`resvg`, a bundled font) |
 
 pub mod document;
 pub mod figure;
+pub mod figure_png;
 pub mod figure_svg;
 pub mod history;
 pub mod number;
@@ -80,6 +82,16 @@ pub enum ExportError {
     /// Drawing a figure failed.
     #[error("cannot draw the figure: {0}")]
     Draw(String),
+    /// `--dpi` outside its range.
+    #[error("--dpi {value} is out of range (allowed: {lower}–{upper} dots per inch)")]
+    Dpi {
+        /// The resolution asked for.
+        value: u32,
+        /// Smallest allowed.
+        lower: u32,
+        /// Largest allowed.
+        upper: u32,
+    },
     /// `--format` is not one `--what` is written in.
     #[error("--format {format} does not apply to --what {what} (allowed: {allowed})")]
     Format {

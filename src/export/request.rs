@@ -71,6 +71,29 @@ impl What {
     }
 }
 
+/// The exports the session of `results` gives, in [`What`] order: its
+/// solutions (an optimisation), a solution's histories, postures and paths
+/// (when it has one), its tables, a wake study's wake, wake series and
+/// field planes.
+pub fn exports_of(results: &StudyResults) -> Vec<What> {
+    let solved = replay::default_solution(results).is_some();
+    let wake = results.wake.is_some();
+    [
+        (What::Solutions, !results.points.is_empty()),
+        (What::Kinematics, solved),
+        (What::Forces, solved),
+        (What::Tables, !results.tables.is_empty()),
+        (What::Wake, wake),
+        (What::WakeSeries, wake),
+        (What::Field, wake),
+        (What::Postures, solved),
+        (What::Paths, solved),
+    ]
+    .into_iter()
+    .filter_map(|(what, given)| given.then_some(what))
+    .collect()
+}
+
 /// File format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Format {

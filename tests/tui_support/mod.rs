@@ -241,6 +241,8 @@ impl Home {
             let (wake, field) = (names::wake_case(i), names::field_case(i));
             self.write(id, &wake, &serde_json::to_value(&c.wake).unwrap());
             self.write(id, &field, &serde_json::to_value(&c.fields).unwrap());
+            let series = names::wake_series(i);
+            self.write(id, &series, &serde_json::to_value(&c.series).unwrap());
         }
         let (tables, summary) = wingbeat::study::wake_study::wake_tables(&cases);
         let mut doc = results("min-power-cruise", id, vec![], summary);

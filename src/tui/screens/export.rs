@@ -1,18 +1,22 @@
-//! The export dialog (`e`): what (solutions, kinematics, forces, postures,
-//! paths, and the figures power-curve, speed-kinematics, envelopes,
-//! histories, wingbeat), format (CSV, JSON; VTK, VTP, VTU for postures and
-//! paths; SVG for a figure) and path (default `exports/` in the session
-//! directory). The bytes come from [`crate::export::render`] and
+//! The export dialog (`e`): what (the exports and figures this session
+//! gives: [`crate::export::request::exports_of`] and
+//! [`crate::export::plot::figures_of`] — for an optimisation its solutions,
+//! kinematics, forces, postures, paths and figures, for a wake study its
+//! wake, wake series, field planes and wake figure), format (those the
+//! export is written in: CSV, JSON, VTK, VTP, VTU, VTS; SVG or PNG for a
+//! figure) and path (default `exports/` in the session directory). The
+//! bytes come from [`crate::export::render`] and
 //! [`crate::export::plot::render`], the code paths of `wingbeat export` and
 //! `wingbeat plot`, and are written with the output writer of `wingbeat
 //! export` ([`session::output::write_path`]: a link is followed, a FIFO or
 //! device written through, a regular file replaced atomically — the dialog
 //! shows the path it will write, so writing it is the user's confirmation),
-//! a CSV or VTK file with its sidecar `FILE.meta.json` as `wingbeat export`
-//! writes it. Kinematics and forces are the
-//! time histories the run stored in the session (`histories-ID.json`);
-//! nothing here evaluates the model, and a session without stored
-//! histories says so (`wingbeat export` replays them).
+//! every file of the export as `wingbeat export` writes it (a collection's
+//! pieces, its `.pvd`/`.vtm` index, the sidecar `FILE.meta.json`).
+//! Kinematics and forces are the time histories the run stored in the
+//! session (`histories-ID.json`); nothing here evaluates the model, and a
+//! session without stored histories says so (`wingbeat export` replays
+//! them).
 
 use std::path::{Path, PathBuf};
 
@@ -22,8 +26,10 @@ use ratatui::widgets::{Block, Borders, Clear, Paragraph, Wrap};
 use ratatui::Frame;
 
 use crate::export::figure::Plot;
+use crate::export::figure_png::DEFAULT_DPI;
 use crate::export::history::HistoryTable;
-use crate::export::request::default_name;
+use crate::export::plot::{FigureFormat, PlotRequest};
+use crate::export::request::{default_name, exports_of};
 use crate::export::{self, plot, Format, PictureOptions, What};
 use crate::session::{self, names, Session};
 use crate::study::results::StudyResults;
@@ -32,7 +38,7 @@ use crate::tui::keys::Action;
 use crate::tui::overlay::{MessageKind, Reply};
 use crate::tui::theme::Theme;
 
-/// What the dialog writes: an export, or a figure (SVG, as `wingbeat plot`).
+/// What the dialog writes: an export, or a figure (as `wingbeat plot`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Item {
     /// `wingbeat export --what WHAT`.
@@ -42,35 +48,85 @@ pub enum Item {
 }
 
 impl Item {
-    /// The name shown (and in file names).
-    pub fn name(self) -> &'static str {
+    /// The name shown: the export's (`wake`), or `plot:` and the figure's
+    /// (`plot:wake`, as `wingbeat plot --what wake`).
+    pub fn label(self) -> String {
         match self {
-            Item::Export(w) => w.name(),
-            Item::Figure(p) => p.name(),
+            Item::Export(w) => w.name().to_string(),
+            Item::Figure(p) => format!("plot:{}", p.name()),
+        }
+    }
+
+    /// Whether its `--solution` is a wake case number.
+    fn of_wake(self) -> bool {
+        match self {
+            Item::Export(w) => w.of_wake(),
+            Item::Figure(p) => p == Plot::Wake,
+        }
+    }
+
+    /// The formats it is written in, the default first.
+    fn formats(self) -> Vec<FileFormat> {
+        match self {
+            Item::Export(w) => w.formats().iter().map(|&f| FileFormat::Export(f)).collect(),
+            Item::Figure(_) => FigureFormat::ALL.map(FileFormat::Figure).to_vec(),
         }
     }
 }
 
-const WHATS: [Item; 10] = [
+/// The format of an export or of a figure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileFormat {
+    /// An export's (`wingbeat export --format`).
+    Export(Format),
+    /// A figure's (`wingbeat plot --format`).
+    Figure(FigureFormat),
+}
+
+impl FileFormat {
+    /// The name shown: the format's name in capitals (`CSV`, `VTP`, `PNG`).
+    pub fn label(self) -> String {
+        match self {
+            FileFormat::Export(f) => f.name(),
+            FileFormat::Figure(f) => f.extension(),
+        }
+        .to_ascii_uppercase()
+    }
+}
+
+/// Every export of a session's solutions, its wake, and every figure: what
+/// the dialog offers when the session's results cannot be read (writing
+/// then says why).
+const ALL: [Item; 14] = [
     Item::Export(What::Solutions),
     Item::Export(What::Kinematics),
     Item::Export(What::Forces),
     Item::Export(What::Postures),
     Item::Export(What::Paths),
+    Item::Export(What::Wake),
+    Item::Export(What::WakeSeries),
+    Item::Export(What::Field),
     Item::Figure(Plot::PowerCurve),
     Item::Figure(Plot::SpeedKinematics),
     Item::Figure(Plot::Envelopes),
     Item::Figure(Plot::Histories),
     Item::Figure(Plot::Wingbeat),
+    Item::Figure(Plot::Wake),
 ];
-const FORMATS: [Format; 5] = [
-    Format::Csv,
-    Format::Json,
-    Format::Vtk,
-    Format::Vtp,
-    Format::Vtu,
-];
-const FORMAT_NAMES: [&str; 5] = ["CSV", "JSON", "VTK", "VTP", "VTU"];
+
+/// What the dialog offers for a session with `results`: the exports it
+/// gives, in the order of [`ALL`] (the study's tables are several files:
+/// `wingbeat export --what tables`), then its figures.
+pub fn items_of(results: &StudyResults) -> Vec<Item> {
+    let exports = exports_of(results);
+    let figures = plot::figures_of(results);
+    ALL.into_iter()
+        .filter(|item| match item {
+            Item::Export(w) => exports.contains(w),
+            Item::Figure(p) => figures.contains(p),
+        })
+        .collect()
+}
 
 /// Fields of the dialog.
 pub const FIELDS: usize = 4;
@@ -82,11 +138,13 @@ pub struct ExportDialog {
     pub session_dir: PathBuf,
     /// Session id (for the title).
     pub session_id: String,
-    /// Index into solutions / kinematics / forces / postures / paths.
+    /// What the dialog offers ([`items_of`]).
+    pub items: Vec<Item>,
+    /// Index into `items`.
     pub what: usize,
-    /// Index into CSV / JSON / VTK.
+    /// Index into the selected item's formats.
     pub format: usize,
-    /// Solution id for kinematics and forces.
+    /// Solution id (a case number for wake exports; empty: the default).
     pub solution: String,
     /// Output path.
     pub path: String,
@@ -102,15 +160,21 @@ impl ExportDialog {
     /// A dialog for the session at `dir`, with `solution` preselected for
     /// kinematics and forces.
     pub fn new(dir: &Path, id: &str, solution: Option<&str>) -> ExportDialog {
+        let results = read_results(dir);
+        let items = match &results {
+            Some(r) if !items_of(r).is_empty() => items_of(r),
+            _ => ALL.to_vec(),
+        };
+        let default = results
+            .as_ref()
+            .and_then(crate::study::replay::default_solution);
         let mut d = ExportDialog {
             session_dir: dir.to_path_buf(),
             session_id: id.to_string(),
+            items,
             what: 0,
             format: 0,
-            solution: match solution {
-                Some(s) => s.to_string(),
-                None => default_solution(dir).unwrap_or_default(),
-            },
+            solution: solution.map(str::to_string).or(default).unwrap_or_default(),
             path: String::new(),
             path_edited: false,
             field: 0,
@@ -122,36 +186,51 @@ impl ExportDialog {
 
     /// What is written.
     pub fn item(&self) -> Item {
-        WHATS[self.what]
+        self.items[self.what]
     }
 
-    /// Whether the item takes a solution id (every one but the solutions
-    /// table and the figures of a whole sweep).
+    /// Whether the item takes a solution id or a wake case (every one but
+    /// the solutions table and the figures of a whole sweep).
     fn needs_solution(&self) -> bool {
         match self.item() {
             Item::Export(w) => w != What::Solutions,
-            Item::Figure(p) => p.of_solution(),
+            Item::Figure(p) => p.of_solution() || p == Plot::Wake,
         }
     }
 
     /// The file format.
-    pub fn format(&self) -> Format {
-        FORMATS[self.format]
+    pub fn format(&self) -> FileFormat {
+        self.item().formats()[self.format_index()]
     }
 
-    /// The default file name, as `wingbeat export` names it.
+    /// The index of the format among the item's.
+    fn format_index(&self) -> usize {
+        self.format.min(self.item().formats().len() - 1)
+    }
+
+    /// The solution (or wake case) typed, `None` for the default.
+    fn solution(&self) -> Option<&str> {
+        match self.solution.trim() {
+            id if self.needs_solution() && !id.is_empty() => Some(id),
+            _ => None,
+        }
+    }
+
+    /// The default file name, as `wingbeat export` and `wingbeat plot` name it.
     pub fn default_path(&self) -> PathBuf {
-        let solution = self.solution.trim();
-        let file = match self.item() {
-            Item::Export(w) => format!(
-                "{}.{}",
-                default_name(w, solution),
-                self.format().file_extension(w)
-            ),
-            Item::Figure(p) if p.of_solution() => {
-                format!("plot-{}-{solution}.{}", p.name(), plot::EXTENSION)
+        let item = self.item();
+        let default_id = if item.of_wake() { "0" } else { "" };
+        let id = self.solution().unwrap_or(default_id);
+        let file = match item {
+            Item::Export(w) => {
+                let format = w.formats()[self.format_index()];
+                format!("{}.{}", default_name(w, id), format.file_extension(w))
             }
-            Item::Figure(p) => format!("plot-{}.{}", p.name(), plot::EXTENSION),
+            Item::Figure(p) => {
+                let format = FigureFormat::ALL[self.format_index()];
+                let id = (p.of_solution() || p == Plot::Wake).then_some(id);
+                format!("{}.{}", plot::default_name(p, id), format.extension())
+            }
         };
         self.session_dir.join(names::EXPORTS_DIR).join(file)
     }
@@ -166,8 +245,14 @@ impl ExportDialog {
     pub fn cycle(&mut self, delta: isize) {
         let wrap = |i: usize, n: usize| (i as isize + delta).rem_euclid(n as isize) as usize;
         match self.field {
-            0 => self.what = wrap(self.what, WHATS.len()),
-            1 => self.format = wrap(self.format, FORMATS.len()),
+            0 => {
+                // Keep the format when the next item is written in it too.
+                let format = self.format();
+                self.what = wrap(self.what, self.items.len());
+                let formats = self.item().formats();
+                self.format = formats.iter().position(|&f| f == format).unwrap_or(0);
+            }
+            1 => self.format = wrap(self.format, self.item().formats().len()),
             _ => {}
         }
         self.error = None;
@@ -261,10 +346,7 @@ impl ExportDialog {
                     s.id()
                 )
             })?;
-        let solution = match self.solution.trim() {
-            id if self.needs_solution() && !id.is_empty() => Some(id),
-            _ => None,
-        };
+        let solution = self.solution();
         let histories = |id: &str| HistoryTable::load(&s, id);
         let source = export::Source {
             session: &s,
@@ -276,12 +358,20 @@ impl ExportDialog {
                 &source,
                 &export::Request {
                     what,
-                    format: self.format(),
+                    format: what.formats()[self.format_index()],
                     solution,
                     pictures: PictureOptions::default(),
                 },
             ),
-            Item::Figure(p) => plot::render(&source, p, solution),
+            Item::Figure(plot) => plot::render(
+                &source,
+                &PlotRequest {
+                    plot,
+                    solution,
+                    format: FigureFormat::ALL[self.format_index()],
+                    dpi: DEFAULT_DPI,
+                },
+            ),
         }
         .map_err(|e| e.to_string())?;
         let path = PathBuf::from(self.path.trim());
@@ -350,18 +440,28 @@ impl ExportDialog {
             vec![Span::raw(format!("{shown}{cursor}"))]
         };
         let needs_solution = self.needs_solution();
-        let (names, selected) = window(&WHATS.map(Item::name), self.what, vw);
-        let format = match self.item() {
-            Item::Export(_) => choice(1, &FORMAT_NAMES, self.format),
-            Item::Figure(_) => choice(1, &["SVG"], 0),
+        let item_labels: Vec<String> = self.items.iter().map(|i| i.label()).collect();
+        let item_names: Vec<&str> = item_labels.iter().map(String::as_str).collect();
+        let (names, selected) = window(&item_names, self.what, vw);
+        let format_names: Vec<String> = self.item().formats().iter().map(|f| f.label()).collect();
+        let format_names: Vec<&str> = format_names.iter().map(String::as_str).collect();
+        let format = choice(1, &format_names, self.format);
+        let solution_label = if self.item().of_wake() {
+            "case"
+        } else {
+            "solution"
         };
         let mut lines = vec![
             row(0, "what", choice(0, &names, selected)),
             row(1, "format", format),
             row(
                 2,
-                "solution",
-                if needs_solution {
+                solution_label,
+                if needs_solution && self.solution.trim().is_empty() && self.item().of_wake() {
+                    let mut value = text_value(2, "");
+                    value.push(Span::styled("(case 0)", theme.dim()));
+                    value
+                } else if needs_solution {
                     text_value(2, &self.solution)
                 } else {
                     vec![Span::styled("(every solution)", theme.dim())]
@@ -386,12 +486,12 @@ impl ExportDialog {
     }
 }
 
-/// The best solution of the first point that has one (what `wingbeat
-/// export` picks without `--solution`).
-fn default_solution(dir: &Path) -> Option<String> {
-    let s = Session::open_path(dir).ok()?;
-    let results: StudyResults = s.read_result(names::RESULTS).ok()?;
-    crate::study::replay::default_solution(&results)
+/// The session's results, if they can be read.
+fn read_results(dir: &Path) -> Option<StudyResults> {
+    Session::open_path(dir)
+        .ok()?
+        .read_result(names::RESULTS)
+        .ok()
 }
 
 /// The choices that fit in `width` columns (each drawn ` NAME `), a
