@@ -591,9 +591,9 @@ fn every_command_gives_the_same_exit_code_for_the_same_error() {
             &["--format", "vtk"],
         ),
         (
-            vec!["plot", "SESSION", "--what", "power-curve", "--out", "f.png"],
+            vec!["plot", "SESSION", "--what", "power-curve", "--out", "f.pdf"],
             2,
-            &["--out", "f.png"],
+            &["--out", "f.pdf"],
         ),
         (
             vec!["bench", "studies", "--only", "twist"],

@@ -108,11 +108,19 @@ fn why_not(results: &StudyResults, plot: Plot) -> Option<String> {
     }
 }
 
-/// Refuses a figure the session cannot give, naming those it can.
-fn check_plot(results: &StudyResults, plot: Plot) -> Result<(), ExportError> {
-    let Some(why) = why_not(results, plot) else {
+/// Refuses a figure the session cannot give, naming the `--solution`
+/// asked for and the figures it can give.
+fn check_plot(
+    results: &StudyResults,
+    plot: Plot,
+    solution: Option<&str>,
+) -> Result<(), ExportError> {
+    let Some(mut why) = why_not(results, plot) else {
         return Ok(());
     };
+    if let Some(id) = solution {
+        why = format!("--solution {id}: {why}");
+    }
     let can = figures_of(results);
     let reason = if can.is_empty() {
         format!("{why}; this session gives no figure (`wingbeat export --what tables` writes its tables)")
@@ -146,7 +154,7 @@ pub fn render(source: &Source, request: &PlotRequest) -> Result<Rendered, Export
         figure_png::check_dpi(request.dpi)?;
     }
     let results = source.results;
-    check_plot(results, plot)?;
+    check_plot(results, plot, solution)?;
     let (fig, id) = match plot {
         Plot::PowerCurve => (figure::power_curve(results)?, None),
         Plot::SpeedKinematics => (figure::speed_kinematics(results)?, None),
