@@ -105,6 +105,7 @@ fn export_code(e: &ExportError) -> i32 {
         | ExportError::Cancelled => FAILURE,
         ExportError::Unsupported(_)
         | ExportError::Instants { .. }
+        | ExportError::Dpi { .. }
         | ExportError::NoSolution
         | ExportError::Solution(_)
         | ExportError::NoStoredHistories { .. }
