@@ -12,9 +12,10 @@ use super::error::{CliError, CliResult};
 use super::export::{open, write};
 use super::output::check_user_output;
 use crate::export::figure::Plot;
-use crate::export::figure_png::{DEFAULT_DPI, DPI_RANGE};
+use crate::export::figure_png::DEFAULT_DPI;
 use crate::export::plot::{FigureFormat, PlotRequest};
-use crate::export::{self, plot};
+use crate::export::{self, plot, ExportError};
+use crate::job::control::{cancelled, install_cancel_handlers};
 use crate::job::histories::stored_or_replayed;
 
 /// Arguments of `wingbeat plot`.
@@ -87,10 +88,13 @@ fn format_of(args: &PlotArgs) -> Result<FigureFormat, CliError> {
 }
 
 /// Run `wingbeat plot`: write the figure and its sidecar, print its path.
+/// A signal (SIGTERM, SIGINT, SIGHUP) while the figure is drawn stops
+/// before anything is written, with exit 1, as `export` does
+/// (docs/reliability.md).
 pub fn run(args: &PlotArgs) -> CliResult {
+    install_cancel_handlers();
     let format = format_of(args)?;
     let dpi = args.dpi.unwrap_or(DEFAULT_DPI);
-    debug_assert!((DPI_RANGE.0..=DPI_RANGE.1).contains(&DEFAULT_DPI));
     if let Some(out) = &args.out {
         check_user_output(out, args.force)?;
     }
@@ -108,5 +112,8 @@ pub fn run(args: &PlotArgs) -> CliResult {
         dpi,
     };
     let rendered = plot::render(&source, &request)?;
+    if cancelled() {
+        return Err(ExportError::Cancelled.into());
+    }
     write(&s, &rendered, args.out.as_deref(), args.force)
 }
