@@ -163,3 +163,21 @@ fn the_fast_search_is_bit_identical_for_one_and_two_threads() {
         );
     }
 }
+
+/// Regression: with `search.derivatives=exact`, every start of the
+/// downstroke-ratio study's "T_d free" point at 12 m/s (reduced settings)
+/// ended unconverged on the kink of the power at T_d = 0.5 (one-sided
+/// projected KKT residuals 0.35–0.44 against the 1e-2 tolerance), so the
+/// point had no solution; finite differences found it only because one
+/// start stopped 5e-7 below the kink, where its forward stencil straddled it
+/// (docs/performance.md). Unconverged exact-derivative end points now get
+/// a central-difference second opinion.
+#[test]
+fn exact_search_left_the_downstroke_ratio_kink_minimum_without_a_solution() {
+    let sets = &["speeds=12", "bounds.downstroke_ratio=0.3:0.7"];
+    let exact = run("downstroke-ratio", sets, &["search.derivatives=exact"], 2);
+    let default = run("downstroke-ratio", sets, &[], 2);
+    assert_eq!(exact.points.len(), 1);
+    let wrong = disagreements("downstroke-ratio", &exact.points[0], &default.points[0]);
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}

@@ -193,6 +193,7 @@ impl Cost {
 parse_by_name!(Cost, "cost", name);
 
 /// One flight optimisation: a model, the variables, the condition and the cost.
+#[derive(Clone)]
 pub struct FlightProblem<'a> {
     model: &'a WingModel,
     variables: &'a VariableSet,
@@ -244,6 +245,11 @@ impl<'a> FlightProblem<'a> {
     pub fn with_derivatives(mut self, derivatives: Derivatives) -> Self {
         self.derivatives = derivatives;
         self
+    }
+
+    /// How this problem's gradients are taken.
+    pub fn derivatives(&self) -> Derivatives {
+        self.derivatives
     }
 
     /// The variable settings.

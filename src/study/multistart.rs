@@ -19,9 +19,10 @@ use std::sync::Mutex;
 
 use super::basin::FoundMinima;
 use super::flight::FlightProblem;
-use super::method::SearchMethod;
+use super::method::{Derivatives, SearchMethod};
 use crate::optimise::{
-    mesh_points, minimise_watched, minimise_with_cancel, SqpResult, SqpSettings, StopReason, Watch,
+    mesh_points, minimise, minimise_watched, minimise_with_cancel, SqpResult, SqpSettings,
+    StopReason, Watch,
 };
 
 /// Mesh points per free variable `k` a study may ask for (`k^n` starts:
@@ -118,6 +119,57 @@ fn stationary(r: &SqpResult) -> bool {
     matches!(r.stop, StopReason::StepTooSmall | StopReason::Stalled)
         && r.feasibility <= r.tol_feasibility
         && r.kkt_residual <= STALLED_KKT_TOLERANCE
+}
+
+/// The central-difference step of [`certified`], the refinement's
+/// ([`sqp_settings`]).
+const CERTIFY_FD_STEP: f64 = 1e-5;
+
+/// Iterations [`certified`] may take from an end point.
+const CERTIFY_ITERATIONS: usize = 10;
+
+/// With exact derivatives, a search run that stops short of the KKT
+/// tolerance at a feasible point (`StepTooSmall`, `Stalled`,
+/// `MaxIterations`) gets a second opinion from central differences: SQP
+/// from its end point with central differences (step [`CERTIFY_FD_STEP`],
+/// at most [`CERTIFY_ITERATIONS`] iterations), whose result replaces the
+/// run's if it converges or is [`stationary`]. The exact gradient is one
+/// side's at a kink of the piecewise-smooth power, so at a minimum on a
+/// kink its projected KKT residual stays at half the jump of the slope,
+/// while central differences straddle the kink: the downstroke-ratio
+/// study's "T_d free" minimum at 12 m/s lies on the kink at T_d = 0.5
+/// (every start of the exact search ends there with residuals 0.35–0.44;
+/// central differences give 0.015, docs/performance.md). Runs with finite
+/// differences are returned unchanged.
+fn certified(problem: &FlightProblem, settings: &SqpSettings, r: SqpResult) -> SqpResult {
+    let stopped_short = matches!(
+        r.stop,
+        StopReason::StepTooSmall | StopReason::Stalled | StopReason::MaxIterations
+    ) && r.feasibility <= r.tol_feasibility
+        && !r.converged()
+        && !stationary(&r);
+    if problem.derivatives() != Derivatives::Exact || !stopped_short {
+        return r;
+    }
+    let central = problem
+        .clone()
+        .with_derivatives(Derivatives::FiniteDifference);
+    let polish = SqpSettings {
+        forward_differences: false,
+        fd_step: CERTIFY_FD_STEP,
+        max_iterations: CERTIFY_ITERATIONS,
+        ..settings.clone()
+    };
+    let p = minimise(&central, &r.x, &polish);
+    if !(p.converged() || stationary(&p)) {
+        return r;
+    }
+    SqpResult {
+        iterations: r.iterations + p.iterations,
+        evaluations: r.evaluations + p.evaluations,
+        gradient_evaluations: r.gradient_evaluations + p.gradient_evaluations,
+        ..p
+    }
 }
 
 /// The end of one SQP run.
@@ -286,6 +338,7 @@ pub fn run_starts(
         .par_iter()
         .map(|(index, x0)| {
             let r = minimise_with_cancel(problem, x0, settings, cancel);
+            let r = certified(problem, settings, r);
             let outcome = RunOutcome::from_sqp(*index, x0.clone(), r);
             progress.finished(outcome.converged.then(|| physical_cost(outcome.objective)));
             outcome
@@ -324,7 +377,7 @@ fn run_starts_joining(
             (StopReason::Halted, Some(minimum)) => {
                 RunOutcome::joined(*index, x0.clone(), r, minimum)
             }
-            _ => RunOutcome::from_sqp(*index, x0.clone(), r),
+            _ => RunOutcome::from_sqp(*index, x0.clone(), certified(problem, settings, r)),
         };
         progress.finished(outcome.converged.then(|| physical_cost(outcome.objective)));
         found.learn(&outcome, dedupe);
