@@ -30,12 +30,14 @@
 //! | [`vtk`] | legacy VTK building blocks |
 //! | [`vtk_xml`] | VTK XML files and collections |
 //! | [`number`] | numbers in CSV cells |
-//! | [`plot`] | `wingbeat plot`: a figure of a session as an SVG file |
+//! | [`plot`] | `wingbeat plot`: a figure of a session as an SVG or PNG file |
 //! | [`figure`] | the figures as data (panels, series, axis labels) |
 //! | [`figure_svg`] | a figure drawn as SVG (`plotters`) |
+//! | [`figure_png`] | that SVG rasterised as PNG (`resvg`, a bundled font) |
 
 pub mod document;
 pub mod figure;
+pub mod figure_png;
 pub mod figure_svg;
 pub mod history;
 pub mod number;
@@ -51,8 +53,8 @@ pub mod wake_vtk;
 pub mod wingbeat;
 
 pub use request::{
-    render, Content, Format, FrameChoice, PictureOptions, Rendered, Request, Source, What,
-    PATH_INSTANTS, POSTURE_INSTANTS,
+    render, render_until, Content, Format, FrameChoice, PictureOptions, Rendered, Request, Source,
+    What, PATH_INSTANTS, POSTURE_INSTANTS,
 };
 
 /// An export that could not be produced: the request does not fit the
@@ -80,6 +82,16 @@ pub enum ExportError {
     /// Drawing a figure failed.
     #[error("cannot draw the figure: {0}")]
     Draw(String),
+    /// `--dpi` outside its range.
+    #[error("--dpi {value} is out of range (allowed: {lower}–{upper} dots per inch)")]
+    Dpi {
+        /// The resolution asked for.
+        value: u32,
+        /// Smallest allowed.
+        lower: u32,
+        /// Largest allowed.
+        upper: u32,
+    },
     /// `--format` is not one `--what` is written in.
     #[error("--format {format} does not apply to --what {what} (allowed: {allowed})")]
     Format {
@@ -156,6 +168,9 @@ pub enum ExportError {
         /// The case asked for.
         index: usize,
     },
+    /// A signal stopped the export before anything was written.
+    #[error("export cancelled by signal; nothing was written")]
+    Cancelled,
     /// `--table` names no table of the session.
     #[error("no such table (this session's tables: {})", known.join(", "))]
     NoSuchTable {

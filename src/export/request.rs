@@ -71,6 +71,29 @@ impl What {
     }
 }
 
+/// The exports the session of `results` gives, in [`What`] order: its
+/// solutions (an optimisation), a solution's histories, postures and paths
+/// (when it has one), its tables, a wake study's wake, wake series and
+/// field planes.
+pub fn exports_of(results: &StudyResults) -> Vec<What> {
+    let solved = replay::default_solution(results).is_some();
+    let wake = results.wake.is_some();
+    [
+        (What::Solutions, !results.points.is_empty()),
+        (What::Kinematics, solved),
+        (What::Forces, solved),
+        (What::Tables, !results.tables.is_empty()),
+        (What::Wake, wake),
+        (What::WakeSeries, wake),
+        (What::Field, wake),
+        (What::Postures, solved),
+        (What::Paths, solved),
+    ]
+    .into_iter()
+    .filter_map(|(what, given)| given.then_some(what))
+    .collect()
+}
+
 /// File format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Format {
@@ -295,6 +318,17 @@ pub fn check_format(what: What, format: Format) -> Result<(), ExportError> {
 /// Renders one export (every `what` but [`What::Tables`], which is one
 /// file per table: see [`super::tables`]).
 pub fn render(source: &Source, request: &Request) -> Result<Rendered, ExportError> {
+    render_until(source, request, &|| false)
+}
+
+/// [`render`], stopped with [`ExportError::Cancelled`] once `cancelled`
+/// says so: it is asked before each piece of a collection (a wake series'
+/// frames, the field planes), the exports that take long.
+pub fn render_until(
+    source: &Source,
+    request: &Request,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<Rendered, ExportError> {
     check_format(request.what, request.format)?;
     let info = |solution: Option<String>| {
         ExportInfo::new(
@@ -313,7 +347,7 @@ pub fn render(source: &Source, request: &Request) -> Result<Rendered, ExportErro
             "--what tables writes one file per table; use `wingbeat export`",
         )),
         What::Wake | What::WakeSeries | What::Field => {
-            wake_render::render(source.session, request, &info)
+            wake_render::render(source.session, request, &info, cancelled)
         }
         What::Postures | What::Paths => {
             let id = solution_or_default(source.results, request.solution)?;
