@@ -1,5 +1,7 @@
 //! `wingbeat eval` and `wingbeat presets` as a script would use them.
 
+mod cli_support;
+
 use std::process::{Command, Output};
 
 fn wingbeat(args: &[&str]) -> Output {
@@ -13,23 +15,7 @@ fn wingbeat(args: &[&str]) -> Output {
         .expect("run wingbeat")
 }
 
-const TABLE4: &[&str] = &[
-    "eval",
-    "--bird",
-    "pigeon",
-    "--speed",
-    "12.1",
-    "--frequency",
-    "9.15",
-    "--elevation",
-    "55",
-    "--pronation",
-    "17.2",
-    "--stroke-plane",
-    "-15.5",
-    "--extension",
-    "0.37",
-];
+const TABLE4: &[&str] = cli_support::TABLE4_EVAL;
 
 fn with(extra: &[&str]) -> Vec<String> {
     TABLE4.iter().chain(extra).map(|s| s.to_string()).collect()

@@ -12,16 +12,13 @@ mod tui_support;
 
 use std::path::{Path, PathBuf};
 
-use cli_support::{json, stdout_ok, wingbeat, SMALL_SWEEP};
+use cli_support::{stdout_ok, wingbeat};
 use tui_support::{Home, FINISHED, SCAN, WAKE};
 
 /// A home with [`SMALL_SWEEP`] run by `wingbeat run`; the session's id.
 fn sweep_home() -> (Home, String) {
     let h = Home::empty();
-    let mut args = SMALL_SWEEP.to_vec();
-    args.push("--json");
-    let doc = json(&wingbeat(h.dir.path(), &args));
-    let id = doc["session"].as_str().unwrap().to_string();
+    let id = cli_support::small_sweep_session(h.dir.path());
     (h, id)
 }
 

@@ -10,7 +10,7 @@ mod tui_support;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use cli_support::{json, stdout_ok, SMALL_SWEEP};
+use cli_support::stdout_ok;
 use tui_support::{Home, WINGBEATS};
 
 fn wingbeat(home: &Path, args: &[&str]) -> Output {
@@ -438,12 +438,7 @@ fn wake_json_exports_and_a_collections_sidecar_match_their_schemas() {
 fn the_python_example_redraws_the_power_curve_and_a_wake_plane() {
     let (h, s) = wake_home();
     let dir = h.dir.path();
-    let mut args = SMALL_SWEEP.to_vec();
-    args.push("--json");
-    let sweep = json(&wingbeat(dir, &args))["session"]
-        .as_str()
-        .unwrap()
-        .to_string();
+    let sweep = cli_support::small_sweep_session(dir);
     let tables = dir.join("sweep");
     let t = tables.to_str().unwrap();
     let a = [

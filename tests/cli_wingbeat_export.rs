@@ -3,6 +3,7 @@
 //! VTK's own readers (ParaView's), PyVista and meshio (required under
 //! `.ci/run`), and bad input.
 
+mod cli_support;
 mod tui_support;
 
 mod readers;
@@ -167,28 +168,9 @@ fn bad_instants_and_solutions_exit_2_naming_the_input() {
 fn eval_writes_tip_and_wrist_paths() {
     let h = home();
     let file = h.dir.path().join("paths.csv");
-    let out = wingbeat(
-        h.dir.path(),
-        &[
-            "eval",
-            "--speed",
-            "12.1",
-            "--frequency",
-            "9.15",
-            "--elevation",
-            "55",
-            "--pronation",
-            "17.2",
-            "--stroke-plane",
-            "-15.5",
-            "--extension",
-            "0.37",
-            "--timesteps",
-            "64",
-            "--paths",
-            file.to_str().unwrap(),
-        ],
-    );
+    let mut args = cli_support::TABLE4_EVAL.to_vec();
+    args.extend(["--timesteps", "64", "--paths", file.to_str().unwrap()]);
+    let out = wingbeat(h.dir.path(), &args);
     assert!(out.status.success(), "{}", stderr(&out));
     let r = rows(&std::fs::read_to_string(&file).unwrap());
     assert_eq!(r.len(), 65);

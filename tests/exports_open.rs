@@ -18,7 +18,7 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use clap::ValueEnum;
-use cli_support::{export, json, stdout_ok, wingbeat, SMALL_SWEEP};
+use cli_support::{export, stdout_ok, wingbeat};
 use tui_support::{Home, WAKE};
 use wingbeat::export::What;
 
@@ -114,12 +114,7 @@ fn every_export_eval_output_and_figure_opens_in_the_fields_readers() {
     }
     let h = Home::empty();
     let dir = h.dir.path();
-    let mut args = SMALL_SWEEP.to_vec();
-    args.push("--json");
-    let sweep = json(&wingbeat(dir, &args))["session"]
-        .as_str()
-        .unwrap()
-        .to_string();
+    let sweep = cli_support::small_sweep_session(dir);
     let out = dir.join("out");
     std::fs::create_dir_all(&out).unwrap();
     let mut combinations = export_every_combination(dir, &sweep, false, &out);
@@ -132,21 +127,7 @@ fn every_export_eval_output_and_figure_opens_in_the_fields_readers() {
     assert_eq!(combinations, offered, "every combination exported");
 
     let eval = |extra: &[&str]| {
-        let mut args = vec![
-            "eval",
-            "--speed",
-            "12.1",
-            "--frequency",
-            "9.15",
-            "--elevation",
-            "55",
-            "--pronation",
-            "17.2",
-            "--stroke-plane",
-            "-15.5",
-            "--extension",
-            "0.37",
-        ];
+        let mut args = cli_support::TABLE4_EVAL.to_vec();
         args.extend(extra);
         stdout_ok(&wingbeat(dir, &args));
     };

@@ -20,6 +20,36 @@ pub const SMALL_SWEEP: &[&str] = &[
     "resolution.timesteps=100",
 ];
 
+/// `wingbeat eval` of the thesis's Table 4 wingbeat (the pigeon at
+/// 12.1 m/s), to which a test adds its own options.
+pub const TABLE4_EVAL: &[&str] = &[
+    "eval",
+    "--bird",
+    "pigeon",
+    "--speed",
+    "12.1",
+    "--frequency",
+    "9.15",
+    "--elevation",
+    "55",
+    "--pronation",
+    "17.2",
+    "--stroke-plane",
+    "-15.5",
+    "--extension",
+    "0.37",
+];
+
+/// Runs [`SMALL_SWEEP`] with `$WINGBEAT_HOME` = `home`; the session's id.
+pub fn small_sweep_session(home: &Path) -> String {
+    let mut args = SMALL_SWEEP.to_vec();
+    args.push("--json");
+    json(&wingbeat(home, &args))["session"]
+        .as_str()
+        .expect("the session id")
+        .to_string()
+}
+
 /// A fresh `$WINGBEAT_HOME` for the test `name`.
 pub fn home(suite: &str, name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("wingbeat-{suite}-{}-{name}", std::process::id()));
