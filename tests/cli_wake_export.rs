@@ -8,18 +8,11 @@ mod readers;
 mod tui_support;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use cli_support::stdout_ok;
+use cli_support::wingbeat;
 use tui_support::{Home, WINGBEATS};
-
-fn wingbeat(home: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wingbeat"))
-        .args(args)
-        .env("WINGBEAT_HOME", home)
-        .output()
-        .expect("run wingbeat")
-}
 
 /// Control points, releases per beat, beats: 2 × 4 × 5 × 2 = 80 markers.
 const K: usize = 4;

@@ -9,17 +9,10 @@ mod tui_support;
 mod readers;
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
+use cli_support::wingbeat;
 use tui_support::{Home, WINGBEATS};
-
-fn wingbeat(home: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wingbeat"))
-        .args(args)
-        .env("WINGBEAT_HOME", home)
-        .output()
-        .expect("run wingbeat")
-}
 
 fn home() -> Home {
     let h = Home::empty();
