@@ -374,18 +374,14 @@ impl Session {
     /// another process holds it, and with [`SessionError::NoLocks`] on a
     /// file system without file locks.
     pub fn lock_worker(&self) -> Result<WorkerLock> {
-        use std::io::{Read, Seek, Write};
+        use std::io::{Seek, Write};
         let (path, mut file) = self.open_lock_file(WORKER_LOCK_FILE)?;
         if let Err(e) = flock(&file, libc::LOCK_EX | libc::LOCK_NB) {
             return Err(match e.raw_os_error() {
-                Some(libc::EWOULDBLOCK) => {
-                    let mut text = String::new();
-                    let _ = file.read_to_string(&mut text);
-                    SessionError::Busy {
-                        path: self.dir.clone(),
-                        holder: text.trim().parse().ok(),
-                    }
-                }
+                Some(libc::EWOULDBLOCK) => SessionError::Busy {
+                    path: self.dir.clone(),
+                    holder: holder_pid(&mut file),
+                },
                 Some(libc::ENOLCK | libc::EOPNOTSUPP | libc::ENOSYS) => {
                     SessionError::NoLocks { path, error: e }
                 }
@@ -416,6 +412,28 @@ impl Session {
             .open(&path)
             .map_err(|e| SessionError::io("open lock file", &path, e))?;
         Ok((path, file))
+    }
+}
+
+/// The pid the worker lock's holder wrote into `file`. The holder writes it
+/// right after taking the lock, so a worker refused in between finds the
+/// file empty (or just truncated): it reads again for up to 200 ms before
+/// giving up (regression: `two_resumes_started_together_both_ran` saw a
+/// refusal without the holder's pid).
+fn holder_pid(file: &mut File) -> Option<u32> {
+    use std::io::{Read, Seek};
+    const WAIT: std::time::Duration = std::time::Duration::from_millis(200);
+    let start = std::time::Instant::now();
+    loop {
+        let mut text = String::new();
+        let read = file.rewind().and_then(|()| file.read_to_string(&mut text));
+        if let Ok(pid) = text.trim().parse() {
+            return Some(pid);
+        }
+        if read.is_err() || start.elapsed() >= WAIT {
+            return None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
     }
 }
 
