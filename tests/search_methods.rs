@@ -176,8 +176,13 @@ fn the_fast_search_is_bit_identical_for_one_and_two_threads() {
 fn exact_search_left_the_downstroke_ratio_kink_minimum_without_a_solution() {
     let sets = &["speeds=12", "bounds.downstroke_ratio=0.3:0.7"];
     let exact = run("downstroke-ratio", sets, &["search.derivatives=exact"], 2);
-    let default = run("downstroke-ratio", sets, &[], 2);
+    let finite = run(
+        "downstroke-ratio",
+        sets,
+        &["search.derivatives=finite-difference"],
+        2,
+    );
     assert_eq!(exact.points.len(), 1);
-    let wrong = disagreements("downstroke-ratio", &exact.points[0], &default.points[0]);
+    let wrong = disagreements("downstroke-ratio", &exact.points[0], &finite.points[0]);
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }

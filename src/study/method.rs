@@ -54,10 +54,11 @@ pub struct SearchMethod {
 impl Default for SearchMethod {
     /// Finite differences, the active-set QP, early stopping. Exact
     /// derivatives (in the search; the refinement always takes central
-    /// differences, `study::run`) are not the default: they find the same
-    /// minima on min-power-cruise and cruise-speed-sweep at defaults, but
-    /// on the downstroke-ratio study's "T_d free" part at 12 m/s
-    /// (`tests/studies.rs`) no solution (docs/performance.md).
+    /// differences, `study::run`) are not the default: at defaults they find
+    /// the same families and minima on min-power-cruise and
+    /// cruise-speed-sweep, but on climb's "±15° over speed" part at 8 m/s
+    /// and 15° descent a global minimum 1.2e-5 higher, 1.8e-3 (scaled)
+    /// away, outside issue 16's rule (docs/performance.md).
     fn default() -> Self {
         SearchMethod {
             derivatives: Derivatives::FiniteDifference,
