@@ -1,7 +1,7 @@
 //! The default search (the active-set QP and early stopping, with finite
 //! differences) finds the same minima as the methods before it
 //! (`search.derivatives=finite-difference`, `search.qp=clarabel`,
-//! `search.early_stop=false`) on the chapter-5 studies at reduced settings,
+//! `search.early_stop=false`, `search.refinement=central`) on the chapter-5 studies at reduced settings,
 //! and its results are bit-identical for any number of threads
 //! (docs/performance.md).
 
@@ -23,6 +23,7 @@ const PREVIOUS: &[&str] = &[
     "search.derivatives=finite-difference",
     "search.qp=clarabel",
     "search.early_stop=false",
+    "search.refinement=central",
 ];
 
 /// One study of each chapter-5 kind, one part each (parts dropped), a few points.
@@ -162,6 +163,32 @@ fn the_fast_search_is_bit_identical_for_one_and_two_threads() {
             "{study}"
         );
     }
+}
+
+/// The refinement by exact gradients finished with central differences
+/// (`search.refinement=exact-then-central`, not the default) finds the same
+/// families and minima as central differences throughout (the default),
+/// both after the exact search, on these studies and settings; it does
+/// not everywhere (extension-constrained, acceleration at −0.5 g:
+/// docs/performance.md "The refinement").
+#[test]
+fn exact_then_central_refinement_finds_the_same_minima_as_central_differences() {
+    let mut wrong = Vec::new();
+    for (study, sets) in STUDIES {
+        let method = |refinement| ["search.derivatives=exact", refinement];
+        let new = run(
+            study,
+            sets,
+            &method("search.refinement=exact-then-central"),
+            2,
+        );
+        let old = run(study, sets, &method("search.refinement=central"), 2);
+        assert_eq!(new.points.len(), old.points.len());
+        for (n, o) in new.points.iter().zip(&old.points) {
+            wrong.extend(disagreements(study, n, o));
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
 /// Regression: with `search.derivatives=exact`, every start of the

@@ -1,10 +1,11 @@
 //! How the multi-start search reaches its minima (docs/performance.md): the
-//! derivatives of the flight problem, the QP
+//! derivatives of the flight problem and of its refinement, the QP
 //! solver of the SQP subproblems, and whether a start stops early once it
 //! has entered the basin of a minimum its chunk already found. Every choice
 //! keeps the thesis's mesh as the set of starts and the same minima; the
 //! previous methods stay reachable (`--set search.derivatives=finite-difference`,
-//! `search.qp=clarabel`, `search.early_stop=false`) for side-by-side checks.
+//! `search.qp=clarabel`, `search.early_stop=false`, `search.refinement=central`)
+//! for side-by-side checks.
 
 use serde::{Deserialize, Serialize};
 
@@ -21,7 +22,8 @@ pub enum Derivatives {
     /// ([`crate::model::WingModel::evaluate_with_gradient`]), in the search.
     Exact,
     /// Forward finite differences in the search, the method before the
-    /// exact gradient. (The refinement takes central differences either way.)
+    /// exact gradient. (The refinement's derivatives are [`Refinement`]'s
+    /// either way.)
     FiniteDifference,
 }
 
@@ -40,6 +42,39 @@ impl Derivatives {
 
 parse_by_name!(Derivatives, "derivatives", name);
 
+/// How the final refinement (and the warm starts) reach a minimum at the
+/// final resolution (`study::refine`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum Refinement {
+    /// SQP with exact gradients until it stops, then SQP with central
+    /// differences from its end point, which judges stationarity (on a
+    /// kink the exact gradient is one side's). Not the default.
+    ExactThenCentral,
+    /// SQP with central differences throughout (the default).
+    Central,
+}
+
+impl Refinement {
+    /// Every method, for help texts.
+    pub const ALL: [Refinement; 2] = [Refinement::ExactThenCentral, Refinement::Central];
+
+    /// Central differences throughout, the refinement before issue 16.
+    pub fn previous() -> Self {
+        Refinement::Central
+    }
+
+    /// `--set search.refinement` name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Refinement::ExactThenCentral => "exact-then-central",
+            Refinement::Central => "central",
+        }
+    }
+}
+
+parse_by_name!(Refinement, "refinement", name);
+
 /// The methods of one study's search (`--set search.*`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SearchMethod {
@@ -49,12 +84,19 @@ pub struct SearchMethod {
     pub qp: QpMethod,
     /// Stop a start once it is in the basin of a minimum found earlier in its chunk.
     pub early_stop: bool,
+    /// How the final refinement converges; a stored spec without it ran
+    /// [`Refinement::Central`].
+    #[serde(default = "Refinement::previous")]
+    pub refinement: Refinement,
 }
 
 impl Default for SearchMethod {
-    /// Finite differences, the active-set QP, early stopping. Exact
-    /// derivatives (in the search; the refinement always takes central
-    /// differences, `study::run`) are not the default: they find the same
+    /// Finite differences, the active-set QP, early stopping, central
+    /// differences in the refinement. The refinement by exact gradients
+    /// then central differences is not the default: it loses the solution
+    /// of extension-constrained's "E = 1" point at 20 m/s (`tests/studies.rs`)
+    /// and a family of acceleration at 4 m/s, −0.5 g (docs/performance.md
+    /// "The refinement"). Exact derivatives in the search are not the default: they find the same
     /// minima on min-power-cruise and cruise-speed-sweep at defaults, but
     /// on the downstroke-ratio study's "T_d free" part at 12 m/s
     /// (`tests/studies.rs`) no solution (docs/performance.md).
@@ -63,6 +105,7 @@ impl Default for SearchMethod {
             derivatives: Derivatives::FiniteDifference,
             qp: QpMethod::ActiveSet,
             early_stop: true,
+            refinement: Refinement::Central,
         }
     }
 }
@@ -75,11 +118,12 @@ impl SearchMethod {
             derivatives: Derivatives::FiniteDifference,
             qp: QpMethod::Clarabel,
             early_stop: false,
+            refinement: Refinement::previous(),
         }
     }
 
     /// The `--set` keys, with their value syntax.
-    pub fn keys() -> [(&'static str, String); 3] {
+    pub fn keys() -> [(&'static str, String); 4] {
         let names = |all: &[&str]| all.join(" | ");
         [
             (
@@ -88,6 +132,10 @@ impl SearchMethod {
             ),
             ("search.qp", names(&QpMethod::ALL.map(|q| q.name()))),
             ("search.early_stop", "true | false".into()),
+            (
+                "search.refinement",
+                names(&Refinement::ALL.map(|r| r.name())),
+            ),
         ]
     }
 
@@ -110,6 +158,12 @@ impl SearchMethod {
                 self.early_stop = value
                     .parse()
                     .map_err(|_| invalid(key, value, "give true or false"))?
+            }
+            "search.refinement" => {
+                self.refinement = value.parse().map_err(|source| SetError::Name {
+                    key: key.into(),
+                    source,
+                })?
             }
             _ => return Ok(false),
         }

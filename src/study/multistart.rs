@@ -126,7 +126,7 @@ fn stationary(r: &SqpResult) -> bool {
 const CERTIFY_FD_STEP: f64 = 1e-5;
 
 /// Iterations [`certified`] may take from an end point.
-const CERTIFY_ITERATIONS: usize = 10;
+pub(super) const CERTIFY_ITERATIONS: usize = 10;
 
 /// With exact derivatives, a search run that stops short of the KKT
 /// tolerance at a feasible point (`StepTooSmall`, `Stalled`,
@@ -226,7 +226,7 @@ fn nulls_as_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::E
 }
 
 impl RunOutcome {
-    fn from_sqp(start: usize, x0: Vec<f64>, r: SqpResult) -> RunOutcome {
+    pub(super) fn from_sqp(start: usize, x0: Vec<f64>, r: SqpResult) -> RunOutcome {
         RunOutcome {
             start,
             x0,

@@ -14,10 +14,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use super::error::{BirdError, StudyError};
 use super::flight::FlightProblem;
-use super::method::Derivatives;
 use super::multistart::{
     distinct_candidates, max_distance, run_starts, start_mesh, Progress, RunOutcome, SearchSettings,
 };
+use super::refine::refine_run;
 use super::results::{PointResult, StudyResults, RESULTS_SCHEMA_VERSION};
 use super::spec::{apply_bird_overrides, PointSpec, StudySpec};
 use super::summary::summarise;
@@ -103,18 +103,11 @@ impl PointPlan {
         .with_derivatives(spec.search.derivatives)
     }
 
-    /// The problem of the final refinement: at the final resolution, always
-    /// with (central) finite differences, whatever the search's derivatives.
-    /// A minimum of the piecewise-smooth power often lies on kinks of its
-    /// `|·|` terms (eqs 22–25), where the exact gradient is one side's and
-    /// its projected KKT residual stays above the tolerance (the 52.74 W
-    /// minimum of `cruise-speed-sweep` at 4 m/s: one-sided slopes differing
-    /// by ~0.2 per scaled variable in f, Θ and γ); central differences
-    /// straddle the kink and certify it, as they did before exact
-    /// derivatives (docs/performance.md).
+    /// The problem of the final refinement, at the final resolution; its
+    /// derivatives are the refinement method's ([`super::refine`]), not
+    /// the search's.
     fn refinement_problem(&self) -> FlightProblem<'_> {
         self.problem(&self.final_model)
-            .with_derivatives(Derivatives::FiniteDifference)
     }
 }
 
@@ -335,16 +328,15 @@ impl Refiner<'_> {
             return Err(StudyError::Cancelled);
         }
         let problem = plan.refinement_problem();
-        let quiet = |_: usize, _: Option<f64>| {};
-        let outcomes = run_starts(
-            &problem,
-            &starts,
-            &self.settings.final_sqp,
-            control.cancel,
-            &Progress::new(0, &quiet),
-            &|o| o,
-            None,
-        );
+        let method = plan.point.spec.search.refinement;
+        let sqp = &self.settings.final_sqp;
+        let outcomes: Vec<RunOutcome> = starts
+            .par_iter()
+            .map(|(index, x0)| {
+                let r = refine_run(&problem, method, x0, sqp, control.cancel);
+                RunOutcome::from_sqp(*index, x0.clone(), r)
+            })
+            .collect();
         if cancelled() {
             return Err(StudyError::Cancelled);
         }
