@@ -103,6 +103,16 @@ pub(super) struct ElementScratch {
 }
 
 impl ElementScratch {
+    /// The halo arrays of `x`, `z` and `1/r` the last pass left.
+    pub(super) fn halo(&self) -> (&[f64], &[f64], &[f64]) {
+        (&self.xs, &self.zs, &self.inv_rs)
+    }
+
+    /// The quasi-steady `F_x4`, `F_z4` and the `sin δ` (or 2) the last pass left.
+    pub(super) fn loads_and_sines(&self) -> (&[f64], &[f64], &[f64]) {
+        (&self.fx, &self.fz, &self.sines)
+    }
+
     /// Make room for `n_t` time points.
     pub(super) fn resize(&mut self, n_t: usize) {
         for v in [&mut self.xs, &mut self.zs, &mut self.inv_rs] {

@@ -31,7 +31,10 @@ use super::error::RangeError;
 use super::fast_pass::Kernel;
 use super::kernel;
 use super::kinematics::{FlightCondition, Kinematics};
-use super::momentum::{disk_area_m2, induced_velocity, solve_fixed_point, Convergence};
+use super::momentum::{
+    disk_area_m2, induced_velocity, momentum_map_jacobian, solve_fixed_point, solve_from,
+    Convergence, FirstPass, MomentumMethod,
+};
 use super::planform::Elements;
 use super::result::Evaluation;
 use super::section::SectionModel;
@@ -77,6 +80,7 @@ pub struct WingModel {
     pub(super) resolution: Resolution,
     pub(super) section: SectionModel,
     pub(super) kernel: Kernel,
+    pub(super) momentum: MomentumMethod,
 }
 
 pub(super) fn to_array(m: &Matrix3<f64>) -> Mat {
@@ -106,6 +110,7 @@ impl WingModel {
             resolution,
             section: SectionModel::new(&bird.section),
             kernel: Kernel::default(),
+            momentum: MomentumMethod::default(),
         })
     }
 
@@ -120,6 +125,22 @@ impl WingModel {
     /// The kernel this model evaluates with.
     pub fn kernel(&self) -> Kernel {
         self.kernel
+    }
+
+    /// This model with the momentum iteration `momentum` (the default is
+    /// [`MomentumMethod::Broyden`]; [`MomentumMethod::Newton`] starts from
+    /// the exact `∂F̄1/∂v` of the first pass, fewer passes but not yet
+    /// cheaper, docs/performance.md). Both converge to the same fixed point
+    /// within the tolerance. With [`Kernel::Reference`] the iteration is
+    /// always Broyden's from `−I` (only the fast kernel computes `∂F̄1/∂v`).
+    pub fn with_momentum(mut self, momentum: MomentumMethod) -> WingModel {
+        self.momentum = momentum;
+        self
+    }
+
+    /// The momentum iteration this model evaluates with.
+    pub fn momentum(&self) -> MomentumMethod {
+        self.momentum
     }
 
     /// The bird this model was built for.
@@ -209,19 +230,29 @@ impl WingModel {
             let momentum = |f1: [f64; 2]| {
                 induced_velocity([2.0 * f1[0], 2.0 * f1[1]], freestream1, rho, disk_area)
             };
-            match self.kernel {
-                Kernel::Reference => solve_fixed_point(
-                    guess,
-                    options.momentum_tolerance_ms,
-                    MAX_MOMENTUM_PASSES,
-                    |v| momentum(self.blade_pass(ws, v, variant)),
-                ),
-                Kernel::Fast => solve_fixed_point(
-                    guess,
-                    options.momentum_tolerance_ms,
-                    MAX_MOMENTUM_PASSES,
-                    |v| momentum(self.fast_pass(ws, v, variant)),
-                ),
+            let (tolerance, max) = (options.momentum_tolerance_ms, MAX_MOMENTUM_PASSES);
+            match (self.kernel, self.momentum) {
+                (Kernel::Reference, _) => solve_fixed_point(guess, tolerance, max, |v| {
+                    momentum(self.blade_pass(ws, v, variant))
+                }),
+                (Kernel::Fast, MomentumMethod::Broyden) => {
+                    solve_fixed_point(guess, tolerance, max, |v| {
+                        momentum(self.fast_pass(ws, v, variant))
+                    })
+                }
+                (Kernel::Fast, MomentumMethod::Newton) => {
+                    let (force, force_jacobian) = self.newton_pass(ws, guess, variant);
+                    let g = momentum(force);
+                    let both_wings = force_jacobian.map(|d| 2.0 * d);
+                    let first = FirstPass {
+                        v: guess,
+                        g,
+                        jacobian: momentum_map_jacobian(g, both_wings, freestream1, rho, disk_area),
+                    };
+                    solve_from(first, tolerance, max, |v| {
+                        momentum(self.fast_pass(ws, v, variant))
+                    })
+                }
             }
         };
         // The last pass was at `induced` (solve_fixed_point guarantees it), so

@@ -21,6 +21,7 @@ mod fast_pass;
 pub mod finite_difference;
 pub mod geometry;
 pub mod gradient;
+mod induced_jacobian;
 pub mod kernel;
 pub mod kinematics;
 pub mod momentum;

@@ -16,7 +16,37 @@
 //!
 //! We take the smallest non-negative root. The outer blade-element ↔ momentum
 //! loop (Fig 17) is a fixed point `v = G(v)`, solved here by Broyden's method
-//! with a fixed-point fallback.
+//! with a fixed-point fallback, or started from the exact Jacobian of the
+//! first pass ([`MomentumMethod::Newton`], not the default).
+
+/// How the blade-element ↔ momentum iteration solves `v = G(v)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum MomentumMethod {
+    /// Broyden's method from the Jacobian `−I` ([`solve_fixed_point`]): the
+    /// iteration before issue 16, and still the default.
+    #[default]
+    Broyden,
+    /// The first pass also sums `∂F̄1/∂v` (`model/induced_jacobian.rs`), so
+    /// the first step is Newton's on `r(v) = G(v) − v`; Broyden's updates
+    /// carry the Jacobian on ([`solve_from`]). One pass fewer at Table 4
+    /// (4 against 5), but summing `∂F̄1/∂v` costs about one and a half
+    /// passes, so an evaluation is not yet cheaper (docs/performance.md):
+    /// not the default.
+    Newton,
+}
+
+impl MomentumMethod {
+    /// Every method, for help texts.
+    pub const ALL: [MomentumMethod; 2] = [MomentumMethod::Broyden, MomentumMethod::Newton];
+
+    /// `newton` or `broyden`.
+    pub fn name(self) -> &'static str {
+        match self {
+            MomentumMethod::Broyden => "broyden",
+            MomentumMethod::Newton => "newton",
+        }
+    }
+}
 
 /// Disk area `A_d = 2 max(Φ, 1°) l*²` of both wings (m²).
 pub fn disk_area_m2(elevation_amplitude_rad: f64, wing_length_m: f64) -> f64 {
@@ -153,14 +183,50 @@ pub fn solve_fixed_point(
     max_passes: usize,
     mut pass: impl FnMut([f64; 2]) -> [f64; 2],
 ) -> ([f64; 2], Convergence) {
+    let g0 = pass(v0);
+    let first = FirstPass {
+        v: v0,
+        g: g0,
+        jacobian: None,
+    };
+    solve_from(first, tolerance, max_passes, pass)
+}
+
+/// The first blade-element pass of the iteration, made by the caller: at
+/// `v`, `G(v)`, and `∂G/∂v` if the pass computed it
+/// ([`momentum_map_jacobian`]).
+#[derive(Debug, Clone, Copy)]
+pub struct FirstPass {
+    /// Where the pass was made.
+    pub v: [f64; 2],
+    /// `G(v)`.
+    pub g: [f64; 2],
+    /// `∂G/∂v` at `v` (row-major), if known.
+    pub jacobian: Option<[f64; 4]>,
+}
+
+/// [`solve_fixed_point`] after its first pass. With `first.jacobian` the
+/// iteration starts from the Jacobian `∂G/∂v − I` of `r` instead of `−I`:
+/// its first step is Newton's, and Broyden's updates carry it on; without,
+/// it is [`solve_fixed_point`]. Counts `first` as one pass.
+pub fn solve_from(
+    first: FirstPass,
+    tolerance: f64,
+    max_passes: usize,
+    mut pass: impl FnMut([f64; 2]) -> [f64; 2],
+) -> ([f64; 2], Convergence) {
+    let jac = match first.jacobian {
+        Some(j) if j.iter().all(|x| x.is_finite()) => [j[0] - 1.0, j[1], j[2], j[3] - 1.0],
+        _ => START_JACOBIAN,
+    };
     let mut it = Broyden {
         pass: &mut pass,
-        passes: 0,
+        passes: 1,
         max_passes,
-        jac: START_JACOBIAN,
+        jac,
     };
-    let mut v = v0;
-    let mut r = it.residual(v);
+    let mut v = first.v;
+    let mut r = [first.g[0] - v[0], first.g[1] - v[1]];
     while norm(r) >= tolerance && it.passes < max_passes {
         let d = it.newton_step(r);
         match it.halving_search(v, r, d) {
@@ -187,6 +253,46 @@ pub fn solve_fixed_point(
             residual_ms,
         },
     )
+}
+
+/// `∂G/∂v` from `∂F̄1/∂v`: `G(v)` is the `w` with `M(w) = 2ρ A_d |V1 + w| w
+/// = F̄1(v)` (eqs 56, 60; `F̄1` on both wings), so by the implicit-function
+/// theorem `∂G/∂v = (∂M/∂w)⁻¹ ∂F̄1/∂v` with
+/// `∂M/∂w = 2ρ A_d (|U| I + w Uᵀ/|U|)`, `U = V1 + w`, at `w = G(v)`.
+/// `None` where `∂M/∂w` is singular (no force: `U = V1 + 0` may vanish; the
+/// fold where two roots of the quartic meet).
+pub fn momentum_map_jacobian(
+    induced: [f64; 2],
+    force_jacobian: [f64; 4],
+    freestream_ms: [f64; 2],
+    air_density: f64,
+    disk_area: f64,
+) -> Option<[f64; 4]> {
+    let u = [freestream_ms[0] + induced[0], freestream_ms[1] + induced[1]];
+    let speed = norm(u);
+    let k = 2.0 * air_density * disk_area;
+    if speed.is_nan() || speed <= 0.0 {
+        return None;
+    }
+    let p = [
+        k * (speed + induced[0] * u[0] / speed),
+        k * induced[0] * u[1] / speed,
+        k * induced[1] * u[0] / speed,
+        k * (speed + induced[1] * u[1] / speed),
+    ];
+    let det = p[0] * p[3] - p[1] * p[2];
+    let singular = det.abs() <= 1e-12 * (p[0] * p[0] + p[3] * p[3]);
+    if singular || !det.is_finite() {
+        return None;
+    }
+    let inverse = [p[3] / det, -p[1] / det, -p[2] / det, p[0] / det];
+    let j = force_jacobian;
+    Some([
+        inverse[0] * j[0] + inverse[1] * j[2],
+        inverse[0] * j[1] + inverse[1] * j[3],
+        inverse[2] * j[0] + inverse[3] * j[2],
+        inverse[2] * j[1] + inverse[3] * j[3],
+    ])
 }
 
 /// The Jacobian estimate the iteration starts (and restarts) from: `−I`, so
