@@ -114,4 +114,15 @@ impl SqpResult {
     pub fn converged(&self) -> bool {
         self.kkt_residual <= self.tol_optimality && self.feasibility <= self.tol_feasibility
     }
+
+    /// `then`, a run started from this one's end point, with the iterations
+    /// and evaluations of both runs: the result of the two as one run.
+    pub fn continued_by(self, then: SqpResult) -> SqpResult {
+        SqpResult {
+            iterations: self.iterations + then.iterations,
+            evaluations: self.evaluations + then.evaluations,
+            gradient_evaluations: self.gradient_evaluations + then.gradient_evaluations,
+            ..then
+        }
+    }
 }

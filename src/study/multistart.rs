@@ -164,12 +164,7 @@ fn certified(problem: &FlightProblem, settings: &SqpSettings, r: SqpResult) -> S
     if !(p.converged() || stationary(&p)) {
         return r;
     }
-    SqpResult {
-        iterations: r.iterations + p.iterations,
-        evaluations: r.evaluations + p.evaluations,
-        gradient_evaluations: r.gradient_evaluations + p.gradient_evaluations,
-        ..p
-    }
+    r.continued_by(p)
 }
 
 /// The end of one SQP run.

@@ -63,10 +63,5 @@ pub fn refine_run(
         ..settings.clone()
     };
     let last = minimise_with_cancel(&central, &first.x, &budget, cancel);
-    SqpResult {
-        iterations: first.iterations + last.iterations,
-        evaluations: first.evaluations + last.evaluations,
-        gradient_evaluations: first.gradient_evaluations + last.gradient_evaluations,
-        ..last
-    }
+    first.continued_by(last)
 }
