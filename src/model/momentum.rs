@@ -35,19 +35,6 @@ pub enum MomentumMethod {
     Newton,
 }
 
-impl MomentumMethod {
-    /// Every method, for help texts.
-    pub const ALL: [MomentumMethod; 2] = [MomentumMethod::Broyden, MomentumMethod::Newton];
-
-    /// `newton` or `broyden`.
-    pub fn name(self) -> &'static str {
-        match self {
-            MomentumMethod::Broyden => "broyden",
-            MomentumMethod::Newton => "newton",
-        }
-    }
-}
-
 /// Disk area `A_d = 2 max(Φ, 1°) l*²` of both wings (m²).
 pub fn disk_area_m2(elevation_amplitude_rad: f64, wing_length_m: f64) -> f64 {
     2.0 * elevation_amplitude_rad.max(1f64.to_radians()) * wing_length_m * wing_length_m
