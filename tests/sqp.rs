@@ -11,7 +11,7 @@
 //! f converges quadratically in the x error, hence the tighter F_TOL.
 
 use wingbeat::optimise::{
-    minimise, EvalFailure, Evaluation, Problem, SqpResult, SqpSettings, StopReason,
+    minimise, EvalFailure, Evaluation, Polish, Problem, SqpResult, SqpSettings, StopReason,
 };
 
 const X_TOL: f64 = 1e-5;
@@ -355,5 +355,90 @@ fn rosenbrock_with_active_box() {
         (r.bound_multipliers[0] - 1.0).abs() < 1e-5,
         "{:?}",
         r.bound_multipliers
+    );
+}
+
+/// Polishing (`SqpSettings::polish`) on HS71: with loose tolerances the run
+/// stops at its first converged iterate; polished, it goes on from that
+/// very iterate (a polish of no iterations reports it bit for bit) to the
+/// tight tolerances and the reference optimum.
+#[test]
+fn polishing_goes_on_from_the_first_converged_iterate_to_the_optimum() {
+    let loose = SqpSettings::builder()
+        .tol_optimality(1e-2)
+        .tol_feasibility(1e-3)
+        .build()
+        .unwrap();
+    let polish = |max_iterations| Polish {
+        tol_optimality: 1e-8,
+        tol_feasibility: 1e-10,
+        max_iterations,
+    };
+    let polished = |max_iterations| SqpSettings {
+        polish: Some(polish(max_iterations)),
+        ..loose.clone()
+    };
+    let p = hs71();
+    let x0 = [1.0, 5.0, 5.0, 1.0];
+    let first = minimise(&p, &x0, &loose);
+    assert_eq!(first.stop, StopReason::Converged);
+    let none = minimise(&p, &x0, &polished(0));
+    assert_eq!(
+        (none.x, none.stop),
+        (first.x.clone(), StopReason::Converged)
+    );
+    let r = minimise(&p, &x0, &polished(50));
+    assert_eq!(r.stop, StopReason::Converged);
+    assert!(r.kkt_residual <= 1e-8 && r.feasibility <= 1e-10, "{r:?}");
+    assert!(r.iterations > first.iterations, "{r:?}");
+    let dx = |x: &[f64]| {
+        x.iter()
+            .zip(&HS71_X)
+            .fold(0.0_f64, |a, (x, s)| a.max((x - s).abs()))
+    };
+    assert!(
+        dx(&r.x) <= 1e-6 && dx(&r.x) < dx(&first.x),
+        "{:?} {:?}",
+        r.x,
+        first.x
+    );
+    assert!(
+        (r.objective - HS71_F).abs() <= F_TOL * HS71_F,
+        "{}",
+        r.objective
+    );
+}
+
+/// A polish that cannot reach its tolerances reports the last iterate that
+/// met the run's own, as converged: f = |x − 0.3| + x² on [−1, 2] has its
+/// minimum on the kink, where central differences give a KKT residual of
+/// up to 1 (0 only within the stencil), so 1e-14 is out of reach while the
+/// run's 0.9 is not.
+#[test]
+fn a_polish_short_of_its_tolerance_reports_the_last_converged_iterate() {
+    let p = problem((vec![-1.0], vec![2.0]), 0, |x: &[f64]| {
+        ((x[0] - 0.3).abs() + x[0] * x[0], vec![])
+    });
+    let loose = SqpSettings::builder().tol_optimality(0.9).build().unwrap();
+    let polished = SqpSettings {
+        polish: Some(Polish {
+            tol_optimality: 1e-14,
+            tol_feasibility: 1e-14,
+            max_iterations: 40,
+        }),
+        ..loose.clone()
+    };
+    let first = minimise(&p, &[1.7], &loose);
+    let r = minimise(&p, &[1.7], &polished);
+    eprintln!("first {first:?}\npolished {r:?}");
+    assert_eq!(
+        (&first.stop, &r.stop),
+        (&StopReason::Converged, &StopReason::Converged)
+    );
+    assert!(r.kkt_residual <= 0.9 && r.kkt_residual > 1e-14, "{r:?}");
+    assert!(r.iterations > first.iterations, "{r:?}");
+    assert!(
+        (r.x[0] - 0.3).abs() <= (first.x[0] - 0.3).abs().max(1e-6),
+        "{r:?}"
     );
 }

@@ -78,5 +78,5 @@ pub use mesh::mesh_points;
 pub use problem::{EvalFailure, Evaluation, Gradients, Problem};
 pub use qp::QpMethod;
 pub use result::{SqpDiagnostics, SqpResult, StopReason};
-pub use settings::{SettingsError, SqpSettings, SqpSettingsBuilder};
+pub use settings::{Polish, SettingsError, SqpSettings, SqpSettingsBuilder};
 pub use sqp::{minimise, minimise_watched, minimise_with_cancel, minimise_with_stop, Watch};

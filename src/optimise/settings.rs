@@ -68,6 +68,32 @@ pub struct SqpSettings {
     /// the flight problem picks [`QpMethod::ActiveSet`] (`search.qp`).
     #[serde(default)]
     pub qp_method: QpMethod,
+    /// Keep iterating after convergence towards tighter tolerances, and
+    /// report the last iterate that met `tol_optimality` and
+    /// `tol_feasibility` (see [`Polish`]). Default `None`: stop at the first.
+    #[serde(default)]
+    pub polish: Option<Polish>,
+}
+
+/// Polishing a converged run ([`SqpSettings::polish`]).
+///
+/// Without it a run stops at the first iterate within `tol_optimality` and
+/// `tol_feasibility`. With it the run goes on from there towards these
+/// tighter tolerances, for at most `max_iterations` more iterations, and
+/// stops `Converged` at the first iterate that meets them; if it stops
+/// otherwise (a short step, a stall, a limit, a failed QP or model) it
+/// reports the last iterate that met the run's own tolerances, also as
+/// `Converged`. So whether a run converges is decided exactly as without
+/// polishing (the iterates up to the first converged one are the same), and
+/// only where in its valley a converged run ends changes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct Polish {
+    /// Projected KKT residual to polish to (≤ `tol_optimality`).
+    pub tol_optimality: f64,
+    /// ‖c‖∞ to polish to (≤ `tol_feasibility`).
+    pub tol_feasibility: f64,
+    /// Iterations polishing may take after the first converged iterate.
+    pub max_iterations: usize,
 }
 
 impl Default for SqpSettings {
@@ -84,6 +110,7 @@ impl Default for SqpSettings {
             forward_differences: false,
             stall_iterations: 10,
             qp_method: QpMethod::Clarabel,
+            polish: None,
         }
     }
 }
@@ -124,6 +151,22 @@ impl SqpSettings {
                 value: self.max_step,
             });
         }
+        if let Some(p) = &self.polish {
+            positive("polish.tol_optimality", p.tol_optimality)?;
+            positive("polish.tol_feasibility", p.tol_feasibility)?;
+            if p.tol_optimality > self.tol_optimality {
+                return Err(SettingsError {
+                    field: "polish.tol_optimality",
+                    value: p.tol_optimality,
+                });
+            }
+            if p.tol_feasibility > self.tol_feasibility {
+                return Err(SettingsError {
+                    field: "polish.tol_feasibility",
+                    value: p.tol_feasibility,
+                });
+            }
+        }
         if self.fd_step > 0.1 {
             return Err(SettingsError {
                 field: "fd_step",
@@ -136,7 +179,7 @@ impl SqpSettings {
 
 /// A setting outside its admissible range (tolerances and the difference
 /// step must be finite and positive, `fd_step` ≤ 0.1, `stall_iterations`
-/// ≥ 1).
+/// ≥ 1, polishing tolerances no looser than the run's).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("invalid SQP setting {field} = {value}")]
 pub struct SettingsError {
@@ -206,6 +249,10 @@ impl SqpSettingsBuilder {
     setter!(
         /// See [`SqpSettings::qp_method`].
         qp_method: QpMethod
+    );
+    setter!(
+        /// See [`SqpSettings::polish`].
+        polish: Option<Polish>
     );
 
     /// Validate and return the settings.

@@ -49,6 +49,14 @@
 //! problems (non-isolated minima, weakly active bounds) can otherwise
 //! sustain up to the iteration limit.
 //!
+//! With [`SqpSettings::polish`](super::SqpSettings::polish) a run that
+//! meets its tolerances goes on towards tighter ones and reports the last
+//! iterate that met its own if it cannot reach them ([`super::Polish`]);
+//! the iterates up to the first converged one are those of the run
+//! without it (the least-squares multipliers of step 4 are then also tried
+//! at feasible iterates up to the tighter tolerance, which changes the
+//! residual only where the run's own tolerances are met anyway).
+//!
 //! Everything is sequential and free of randomness, so a run is
 //! bit-for-bit reproducible whatever the thread pool around it.
 
@@ -159,6 +167,7 @@ pub fn minimise_watched<P: Problem + ?Sized, F: FnMut(&[f64], &Evaluation) -> Wa
             Err(stop) => break stop,
         }
     };
+    let stop = it.settle(stop);
 
     finish(
         out,

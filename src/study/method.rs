@@ -4,7 +4,8 @@
 //! has entered the basin of a minimum its chunk already found. Every choice
 //! keeps the thesis's mesh as the set of starts and the same minima; the
 //! previous methods stay reachable (`--set search.derivatives=finite-difference`,
-//! `search.qp=clarabel`, `search.early_stop=false`, `search.refinement=central`)
+//! `search.qp=clarabel`, `search.early_stop=false`, `search.refinement=central`,
+//! `search.polish=false`)
 //! for side-by-side checks.
 
 use serde::{Deserialize, Serialize};
@@ -88,6 +89,11 @@ pub struct SearchMethod {
     /// [`Refinement::Central`].
     #[serde(default = "Refinement::previous")]
     pub refinement: Refinement,
+    /// Polish a converged refinement (and warm start) towards tighter
+    /// tolerances (`study::refine`, [`crate::optimise::Polish`]); a stored
+    /// spec without it ran without.
+    #[serde(default)]
+    pub polish: bool,
 }
 
 impl Default for SearchMethod {
@@ -102,12 +108,18 @@ impl Default for SearchMethod {
     /// central differences is not the default: it loses the solution of
     /// extension-constrained's "E = 1" point at 20 m/s (`tests/studies.rs`)
     /// and a family of acceleration at 4 m/s, −0.5 g ("The refinement").
+    /// Polishing is not the default: it makes exact derivatives and finite
+    /// differences agree to 4e-7 on the sweep and at that climb point, but
+    /// moves today's powers up by up to 1.8e-5, since today's refinements
+    /// end with the lift short within the balance tolerance, and drops one
+    /// of climb's 56 families ("Polishing").
     fn default() -> Self {
         SearchMethod {
             derivatives: Derivatives::FiniteDifference,
             qp: QpMethod::ActiveSet,
             early_stop: true,
             refinement: Refinement::Central,
+            polish: false,
         }
     }
 }
@@ -121,11 +133,12 @@ impl SearchMethod {
             qp: QpMethod::Clarabel,
             early_stop: false,
             refinement: Refinement::previous(),
+            polish: false,
         }
     }
 
     /// The `--set` keys, with their value syntax.
-    pub fn keys() -> [(&'static str, String); 4] {
+    pub fn keys() -> [(&'static str, String); 5] {
         let names = |all: &[&str]| all.join(" | ");
         [
             (
@@ -138,6 +151,7 @@ impl SearchMethod {
                 "search.refinement",
                 names(&Refinement::ALL.map(|r| r.name())),
             ),
+            ("search.polish", "true | false".into()),
         ]
     }
 
@@ -156,11 +170,8 @@ impl SearchMethod {
                     .find(|q| q.name() == value)
                     .ok_or_else(|| invalid(key, value, "give active-set or clarabel"))?
             }
-            "search.early_stop" => {
-                self.early_stop = value
-                    .parse()
-                    .map_err(|_| invalid(key, value, "give true or false"))?
-            }
+            "search.early_stop" => self.early_stop = parse_bool(key, value)?,
+            "search.polish" => self.polish = parse_bool(key, value)?,
             "search.refinement" => {
                 self.refinement = value.parse().map_err(|source| SetError::Name {
                     key: key.into(),
@@ -171,4 +182,11 @@ impl SearchMethod {
         }
         Ok(true)
     }
+}
+
+/// A `true | false` value of `key`.
+fn parse_bool(key: &str, value: &str) -> Result<bool, SetError> {
+    value
+        .parse()
+        .map_err(|_| invalid(key, value, "give true or false"))
 }

@@ -21,7 +21,7 @@ use super::basin::FoundMinima;
 use super::flight::FlightProblem;
 use super::method::{Derivatives, SearchMethod};
 use crate::optimise::{
-    mesh_points, minimise, minimise_watched, minimise_with_cancel, SqpResult, SqpSettings,
+    mesh_points, minimise, minimise_watched, minimise_with_cancel, Polish, SqpResult, SqpSettings,
     StopReason, Watch,
 };
 
@@ -60,9 +60,24 @@ impl SearchSettings {
         self.points_per_variable = points_per_variable;
         self.search_sqp.qp_method = method.qp;
         self.final_sqp.qp_method = method.qp;
+        self.final_sqp.polish = method.polish.then_some(REFINEMENT_POLISH);
         self
     }
 }
+
+/// How far a converged refinement is polished (`search.polish`,
+/// [`crate::optimise::Polish`]): to a projected KKT residual of 1e-3 (a
+/// tenth of [`KKT_TOLERANCE`]) and the balance to 1e-8 m g (a thousandth
+/// of the refinement's), for at most 30 more iterations. The refinement
+/// stops at the first iterate within its tolerances, which in a flat valley
+/// of the power is wherever its start lands, and with the balance anywhere
+/// within 1e-5 m g, which moves the power by up to ~3e-5 relative
+/// (docs/performance.md "Polishing").
+pub const REFINEMENT_POLISH: Polish = Polish {
+    tol_optimality: 1e-3,
+    tol_feasibility: 1e-8,
+    max_iterations: 30,
+};
 
 /// SQP settings for the flight problem: feasibility `tol × m g` (constraints
 /// are scaled by `m g`); stationarity [`KKT_TOLERANCE`] in scaled cost per

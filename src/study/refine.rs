@@ -20,6 +20,11 @@
 //! (extension-constrained's "E = 1" point at 20 m/s ends `StepTooSmall` at
 //! KKT 0.164 instead of converged at 0.009, and acceleration at 4 m/s,
 //! −0.5 g loses its global family; docs/performance.md "The refinement").
+//!
+//! With `search.polish` the refinement's settings carry a
+//! [`crate::optimise::Polish`] (`multistart::REFINEMENT_POLISH`): the
+//! central run polishes a converged point; the exact run of
+//! `ExactThenCentral` does not, its end point is only the central run's start.
 
 use std::sync::atomic::AtomicBool;
 
@@ -44,7 +49,11 @@ pub fn refine_run(
         return minimise_with_cancel(&central, x0, settings, cancel);
     }
     let exact = problem.clone().with_derivatives(Derivatives::Exact);
-    let first = minimise_with_cancel(&exact, x0, settings, cancel);
+    let unpolished = SqpSettings {
+        polish: None,
+        ..settings.clone()
+    };
+    let first = minimise_with_cancel(&exact, x0, &unpolished, cancel);
     let unusable_start = first.iterations == 0
         && matches!(
             first.stop,

@@ -48,6 +48,18 @@ pub(super) struct Iterate<'s> {
     last_elastic: bool,
     pub(super) iterations: usize,
     pub(super) diag: SqpDiagnostics,
+    /// While polishing ([`SqpSettings::polish`]): the last iterate that met
+    /// the run's tolerances, and the iteration of the first.
+    converged: Option<(Converged, usize)>,
+}
+
+/// An iterate that met the run's tolerances, with what it reports.
+struct Converged {
+    x: Vec<f64>,
+    eval: Evaluation,
+    reported: DVector<f64>,
+    nu: DVector<f64>,
+    kkt: f64,
 }
 
 impl<'s> Iterate<'s> {
@@ -80,6 +92,7 @@ impl<'s> Iterate<'s> {
             last_elastic: false,
             iterations: 0,
             diag: SqpDiagnostics::default(),
+            converged: None,
         }
     }
 
@@ -152,7 +165,7 @@ impl<'s> Iterate<'s> {
                 }
             };
             snap_to_bounds(&mut step.qp.d, &self.x, &self.lower, &self.upper);
-            self.test_convergence(deriv, &step.qp.lambda);
+            self.test_convergence(deriv, &step.qp.lambda, feas);
             self.check_stop(ev, &step, feas)?;
             self.update_penalty(&step);
             match self.line_search(ev, deriv, &c, &step) {
@@ -194,14 +207,22 @@ impl<'s> Iterate<'s> {
         self.bfgs.reset();
     }
 
-    /// Step 4: the KKT residual at x_k with the QP's multipliers, or with
-    /// least-squares ones when they certify more (see the module docs).
-    fn test_convergence(&mut self, deriv: &Derivatives, qp_lambda: &DVector<f64>) {
+    /// Step 4: the KKT residual at x_k (where ‖c‖∞ = `feas`) with the QP's
+    /// multipliers, or with least-squares ones when they certify more (see
+    /// the module docs). While polishing, a feasible iterate asks the second
+    /// opinion up to the polishing tolerance: that changes the residual only
+    /// at iterates that meet the run's tolerances either way.
+    fn test_convergence(&mut self, deriv: &Derivatives, qp_lambda: &DVector<f64>, feas: f64) {
+        let s = self.settings;
+        let tol = match &s.polish {
+            Some(p) if feas <= s.tol_feasibility => p.tol_optimality,
+            _ => s.tol_optimality,
+        };
         let (x, lower, upper) = (&self.x, &self.lower, &self.upper);
         self.lambda.clone_from(qp_lambda);
         let (mut res, mut implied) = kkt_residual(deriv, &self.lambda, x, lower, upper);
         self.reported.clone_from(&self.lambda);
-        if res.amax() > self.settings.tol_optimality {
+        if res.amax() > tol {
             // second opinion, independent of the QP's accuracy
             if let Some(ls) = free_multipliers(deriv, x, lower, upper) {
                 let (res_ls, implied_ls) = kkt_residual(deriv, &ls, x, lower, upper);
@@ -214,17 +235,23 @@ impl<'s> Iterate<'s> {
         self.kkt = res.amax();
     }
 
-    /// The stopping rules, in order: converged, stalled, idle, the
-    /// iteration and evaluation limits, and a QP step too short to take.
+    /// The stopping rules, in order: converged (or polished), stalled,
+    /// idle, the iteration and evaluation limits, and a QP step too short
+    /// to take.
     fn check_stop<P: Problem + ?Sized>(
-        &self,
+        &mut self,
         ev: &Evaluator<'_, P>,
         step: &Step,
         feas: f64,
     ) -> Result<(), StopReason> {
         let s = self.settings;
         if self.kkt <= s.tol_optimality && feas <= s.tol_feasibility {
-            return Err(StopReason::Converged);
+            self.polish(feas)?;
+        }
+        if let (Some(p), Some((_, first))) = (&s.polish, &self.converged) {
+            if self.iterations - first >= p.max_iterations {
+                return Err(StopReason::MaxIterations);
+            }
         }
         if self.stalled {
             return Err(self.stall(self.last_elastic, feas));
@@ -243,6 +270,51 @@ impl<'s> Iterate<'s> {
             return Err(self.stall(step.rho.is_some(), feas));
         }
         Ok(())
+    }
+
+    /// At an iterate that meets the run's tolerances: stop `Converged`, or
+    /// while polishing keep it and go on, unless it meets the polishing
+    /// tolerances (the polishing budget is [`Self::check_stop`]'s).
+    fn polish(&mut self, feas: f64) -> Result<(), StopReason> {
+        let Some(p) = self.settings.polish else {
+            return Err(StopReason::Converged);
+        };
+        let first = self.converged.as_ref().map_or(self.iterations, |c| c.1);
+        self.converged = Some((
+            Converged {
+                x: self.x.clone(),
+                eval: self.eval.clone(),
+                reported: self.reported.clone(),
+                nu: self.nu.clone(),
+                kkt: self.kkt,
+            },
+            first,
+        ));
+        if self.kkt <= p.tol_optimality && feas <= p.tol_feasibility {
+            return Err(StopReason::Converged);
+        }
+        Ok(())
+    }
+
+    /// The stop to report for a run that stopped with `stop`: a polishing
+    /// run that stopped short of the polishing tolerances goes back to the
+    /// last iterate that met its own and reports it `Converged`.
+    pub(super) fn settle(&mut self, stop: StopReason) -> StopReason {
+        let keep = matches!(
+            stop,
+            StopReason::Converged | StopReason::Cancelled | StopReason::Halted
+        );
+        match self.converged.take() {
+            Some((c, _)) if !keep => {
+                self.x = c.x;
+                self.eval = c.eval;
+                self.reported = c.reported;
+                self.nu = c.nu;
+                self.kkt = c.kkt;
+                StopReason::Converged
+            }
+            _ => stop,
+        }
     }
 
     /// Why a run that cannot move on stops.
