@@ -1,14 +1,17 @@
-//! Profiling driver: `cargo run --release --example eval_profile -- N_J N_T EVALS [SECONDS]`.
+//! Profiling driver: `cargo run --release --example eval_profile -- N_J N_T EVALS [SECONDS [METHOD]]`.
 //!
 //! Runs `EVALS` evaluations of the thesis Table 4 pigeon wingbeat (full model,
 //! V = 12.1 m/s) at `N_J × N_T`, for `valgrind --tool=callgrind` (instructions
-//! per evaluation), then, if `SECONDS` is given, reports the median µs per
-//! evaluation over batches for that long.
+//! per evaluation), then, if `SECONDS` is given (0 for none), reports the median µs per
+//! evaluation over batches for that long. `METHOD` is the momentum iteration:
+//! `broyden` (the default), `newton` (the opt-in Newton start) or
+//! `reference` (the previous kernel, with Broyden's iteration).
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
+use wingbeat::model::momentum::MomentumMethod;
 use wingbeat::model::Kinematics;
-use wingbeat::model::{Bird, EvalOptions, FlightCondition, Resolution, WingModel};
+use wingbeat::model::{Bird, EvalOptions, FlightCondition, Kernel, Resolution, WingModel};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -20,6 +23,12 @@ fn main() {
     let evals = arg(3, 10.0) as usize;
     let seconds = arg(4, 0.0);
     let model = WingModel::new(&Bird::pigeon(), resolution).unwrap();
+    let model = match args.get(5).map(String::as_str) {
+        None | Some("broyden") => model,
+        Some("newton") => model.with_momentum(MomentumMethod::Newton),
+        Some("reference") => model.with_kernel(Kernel::Reference),
+        Some(other) => panic!("METHOD is newton, broyden or reference, not {other}"),
+    };
     let kin = Kinematics::TABLE_4;
     let cond = FlightCondition::level(12.1);
     let options = EvalOptions::default();

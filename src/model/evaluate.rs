@@ -202,8 +202,9 @@ impl WingModel {
             &mut ws.groups,
         );
         ws.element_loads.resize(kernel::scratch_len(n_t), 0.0);
+        // Every pass overwrites `force1` (and `finish_loads` zeroes it without
+        // aerodynamics), so only its length is set here.
         for v in ws.loads.force1.iter_mut() {
-            v.clear();
             v.resize(n_t, 0.0);
         }
 
@@ -482,39 +483,47 @@ impl WingModel {
             ..
         } = ws;
         for v in [&mut loads.torque, &mut loads.force_y2] {
-            v.clear();
             v.resize(n_t, 0.0);
         }
         if !aerodynamics {
-            for v in loads.force1.iter_mut() {
+            for v in loads
+                .force1
+                .iter_mut()
+                .chain([&mut loads.torque, &mut loads.force_y2])
+            {
                 v.fill(0.0);
             }
             return;
         }
+        // Group by group over the time points (loops that vectorise), the
+        // same operations per time point as a sum starting from 0.
         let wrist = self.elements.wrist_m;
-        for n in 0..n_t {
-            let e = beat.extension[n];
-            let mut torque = 0.0;
-            let mut force_y2 = 0.0;
-            for (g, field) in groups.iter().enumerate() {
-                let [sfx, sfz, srfx, srfz] = field.sums.each_ref().map(|s| s[n]);
-                // Elevation axes: F2 = Nᵀ F4, N = R_θ (arm) or R_σ R_θ (hand).
-                let b = |row: usize, col: usize| beat.elevation_to_blade[g].entry(row, col)[n];
-                force_y2 += sfx * b(0, 1) + sfz * b(2, 1);
-                let r_f2z = srfx * b(0, 2) + srfz * b(2, 2);
-                if g == 0 {
-                    // Arm: p2 = (0, e r, 0).
-                    torque += e * r_f2z;
-                } else {
-                    // Hand: p2 = (z3 sin θ, y3, z3 cos θ), y3 = e(λ cos σ + w), z3 = e λ sin σ.
-                    let f2z = sfx * b(0, 2) + sfz * b(2, 2);
-                    let r_f2y = srfx * b(0, 1) + srfz * b(2, 1);
-                    torque += e * beat.cos_sigma[n] * r_f2z + e * wrist * f2z
-                        - beat.cos_pronation[n] * e * beat.sin_sigma[n] * r_f2y;
+        let (torque, force_y2) = (&mut loads.torque[..n_t], &mut loads.force_y2[..n_t]);
+        let e = &beat.extension[..n_t];
+        for (g, field) in groups.iter().enumerate() {
+            let [sfx, sfz, srfx, srfz] = field.sums.each_ref().map(|s| &s[..n_t]);
+            // Elevation axes: F2 = Nᵀ F4, N = R_θ (arm) or R_σ R_θ (hand).
+            let b = |row: usize, col: usize| &beat.elevation_to_blade[g].entry(row, col)[..n_t];
+            let (b01, b21, b02, b22) = (b(0, 1), b(2, 1), b(0, 2), b(2, 2));
+            if g == 0 {
+                // Arm: p2 = (0, e r, 0).
+                for n in 0..n_t {
+                    force_y2[n] = 0.0 + (sfx[n] * b01[n] + sfz[n] * b21[n]);
+                    torque[n] = 0.0 + e[n] * (srfx[n] * b02[n] + srfz[n] * b22[n]);
                 }
+                continue;
             }
-            loads.torque[n] = torque;
-            loads.force_y2[n] = force_y2;
+            // Hand: p2 = (z3 sin θ, y3, z3 cos θ), y3 = e(λ cos σ + w), z3 = e λ sin σ.
+            let (cs, ss) = (&beat.cos_sigma[..n_t], &beat.sin_sigma[..n_t]);
+            let ct = &beat.cos_pronation[..n_t];
+            for n in 0..n_t {
+                force_y2[n] += sfx[n] * b01[n] + sfz[n] * b21[n];
+                let r_f2z = srfx[n] * b02[n] + srfz[n] * b22[n];
+                let f2z = sfx[n] * b02[n] + sfz[n] * b22[n];
+                let r_f2y = srfx[n] * b01[n] + srfz[n] * b21[n];
+                torque[n] +=
+                    e[n] * cs[n] * r_f2z + e[n] * wrist * f2z - ct[n] * e[n] * ss[n] * r_f2y;
+            }
         }
     }
 
