@@ -1,7 +1,8 @@
 //! The default search (the active-set QP and early stopping, with finite
 //! differences) finds the same minima as the methods before it
 //! (`search.derivatives=finite-difference`, `search.qp=clarabel`,
-//! `search.early_stop=false`, `search.refinement=central`) on the chapter-5 studies at reduced settings,
+//! `search.early_stop=false`, `search.refinement=central`, `search.warm_starts=final`)
+//! on the chapter-5 studies at reduced settings,
 //! and its results are bit-identical for any number of threads
 //! (docs/performance.md).
 
@@ -24,6 +25,7 @@ const PREVIOUS: &[&str] = &[
     "search.qp=clarabel",
     "search.early_stop=false",
     "search.refinement=central",
+    "search.warm_starts=final",
 ];
 
 /// One study of each chapter-5 kind, one part each (parts dropped), a few points.
@@ -189,6 +191,32 @@ fn exact_then_central_refinement_finds_the_same_minima_as_central_differences() 
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// The screened warm starts (`search.warm_starts=screened`, the default)
+/// run at the final resolution the previous method's warm starts
+/// (`final`) less those that end `QpFailed` at the search resolution, each
+/// from the same start, so where those fail at the final resolution too
+/// the solutions and families are the same, bit for bit; only the rejected
+/// end points differ. Acceleration at ±0.5 g, where minima of other
+/// accelerations end `QpFailed` (docs/performance.md "The warm starts").
+#[test]
+fn screened_warm_starts_find_the_same_solutions_as_final_resolution_warm_starts() {
+    let sets = &["speeds=4,12", "axes.acceleration_ms2=-4.905,0,4.905"];
+    let screened = run("acceleration", sets, &["search.warm_starts=screened"], 2);
+    let final_only = run("acceleration", sets, &["search.warm_starts=final"], 2);
+    assert_eq!(screened.points.len(), 6);
+    let rejected = |r: &StudyResults| r.points.iter().map(|p| p.rejected.len()).sum::<usize>();
+    assert!(
+        rejected(&screened) < rejected(&final_only),
+        "no warm start was screened out: the test no longer tests it"
+    );
+    for (s, f) in screened.points.iter().zip(&final_only.points) {
+        let same = |r: &PointResult| {
+            serde_json::to_value((&r.solutions, &r.families, &r.envelopes, &r.global)).unwrap()
+        };
+        assert_eq!(same(s), same(f), "point {} {:?}", s.index, s.condition.axes);
+    }
 }
 
 /// Regression: with `search.derivatives=exact`, every start of the

@@ -75,6 +75,40 @@ impl Refinement {
 
 parse_by_name!(Refinement, "refinement", name);
 
+/// How the warm starts (a neighbouring point's minima as starts,
+/// `study::warm`) are run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum WarmStarts {
+    /// First at the search resolution as the refinement runs; only
+    /// those that do not end `QpFailed` there run again at the final
+    /// resolution, from the same start (the default).
+    Screened,
+    /// Every warm start refined at the final resolution, the method before
+    /// issue 16's acceleration work.
+    Final,
+}
+
+impl WarmStarts {
+    /// Every method, for help texts.
+    pub const ALL: [WarmStarts; 2] = [WarmStarts::Screened, WarmStarts::Final];
+
+    /// Every warm start at the final resolution, the method before.
+    pub fn previous() -> Self {
+        WarmStarts::Final
+    }
+
+    /// `--set search.warm_starts` name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            WarmStarts::Screened => "screened",
+            WarmStarts::Final => "final",
+        }
+    }
+}
+
+parse_by_name!(WarmStarts, "warm-start method", name);
+
 /// The methods of one study's search (`--set search.*`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SearchMethod {
@@ -88,6 +122,10 @@ pub struct SearchMethod {
     /// [`Refinement::Central`].
     #[serde(default = "Refinement::previous")]
     pub refinement: Refinement,
+    /// How the warm starts run; a stored spec without it ran
+    /// [`WarmStarts::Final`].
+    #[serde(default = "WarmStarts::previous")]
+    pub warm_starts: WarmStarts,
 }
 
 impl Default for SearchMethod {
@@ -108,6 +146,7 @@ impl Default for SearchMethod {
             qp: QpMethod::ActiveSet,
             early_stop: true,
             refinement: Refinement::Central,
+            warm_starts: WarmStarts::Screened,
         }
     }
 }
@@ -121,11 +160,12 @@ impl SearchMethod {
             qp: QpMethod::Clarabel,
             early_stop: false,
             refinement: Refinement::previous(),
+            warm_starts: WarmStarts::previous(),
         }
     }
 
     /// The `--set` keys, with their value syntax.
-    pub fn keys() -> [(&'static str, String); 4] {
+    pub fn keys() -> [(&'static str, String); 5] {
         let names = |all: &[&str]| all.join(" | ");
         [
             (
@@ -137,6 +177,10 @@ impl SearchMethod {
             (
                 "search.refinement",
                 names(&Refinement::ALL.map(|r| r.name())),
+            ),
+            (
+                "search.warm_starts",
+                names(&WarmStarts::ALL.map(|w| w.name())),
             ),
         ]
     }
@@ -163,6 +207,12 @@ impl SearchMethod {
             }
             "search.refinement" => {
                 self.refinement = value.parse().map_err(|source| SetError::Name {
+                    key: key.into(),
+                    source,
+                })?
+            }
+            "search.warm_starts" => {
+                self.warm_starts = value.parse().map_err(|source| SetError::Name {
                     key: key.into(),
                     source,
                 })?

@@ -36,5 +36,6 @@ pub mod tables;
 pub mod units;
 pub mod validation;
 pub mod wake_study;
+mod warm;
 
 pub use any::{AnyStudy, StudyKind};

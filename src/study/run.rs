@@ -15,13 +15,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub use super::error::{BirdError, StudyError};
 use super::flight::FlightProblem;
 use super::multistart::{
-    distinct_candidates, max_distance, run_starts, start_mesh, Progress, RunOutcome, SearchSettings,
+    distinct_candidates, run_starts, start_mesh, Progress, RunOutcome, SearchSettings,
 };
 use super::refine::refine_run;
 use super::results::{PointResult, StudyResults, RESULTS_SCHEMA_VERSION};
 use super::spec::{apply_bird_overrides, PointSpec, StudySpec};
 use super::summary::summarise;
-use super::units::{chunk_len, refine_key, units_of, warm_key, CHUNK, WARM_START_BASE};
+use super::units::{chunk_len, refine_key, units_of, CHUNK};
 pub use super::units::{search_units, Scope, SearchUnit};
 use crate::model::{Bird, WingModel};
 
@@ -277,7 +277,7 @@ pub fn run_study_in(
         control,
     };
     let refined = refine_distinct(&plans, &per_point, &refiner)?;
-    let warm = warm_starts(&plans, &refined, &refiner)?;
+    let warm = super::warm::warm_starts(&plans, &refined, &refiner)?;
     let points: Vec<PointResult> = plans
         .iter()
         .map(|plan| {
@@ -304,20 +304,25 @@ fn report_stage(control: &RunControl, total: usize, best_cost: Option<f64>, stag
     });
 }
 
-/// Full-resolution SQP runs from given starts, checkpointed as one unit.
-struct Refiner<'a> {
+/// SQP runs from given starts, checkpointed as one unit: at the final
+/// resolution ([`Refiner::refine`]) or at the search's ([`Refiner::screen`]).
+pub(super) struct Refiner<'a> {
     settings: &'a SearchSettings,
     control: &'a RunControl<'a>,
 }
 
 impl Refiner<'_> {
-    /// The outcomes of the unit `key` (from its checkpoint, or run now from
-    /// `starts` and saved).
-    fn refine(
+    /// Distinct end points are farther apart than this (scaled, every variable).
+    pub(super) fn dedupe_tolerance(&self) -> f64 {
+        self.settings.dedupe_tolerance
+    }
+
+    /// The outcomes of the unit `key`, from its checkpoint, or computed by
+    /// `run` and saved.
+    fn unit(
         &self,
-        plan: &PointPlan,
         key: String,
-        starts: Vec<(usize, Vec<f64>)>,
+        run: impl FnOnce() -> Vec<RunOutcome>,
     ) -> Result<Vec<RunOutcome>, StudyError> {
         let control = self.control;
         if let Some(record) = control.checkpoints.load(&key) {
@@ -327,16 +332,7 @@ impl Refiner<'_> {
         if cancelled() {
             return Err(StudyError::Cancelled);
         }
-        let problem = plan.refinement_problem();
-        let method = plan.point.spec.search.refinement;
-        let sqp = &self.settings.final_sqp;
-        let outcomes: Vec<RunOutcome> = starts
-            .par_iter()
-            .map(|(index, x0)| {
-                let r = refine_run(&problem, method, x0, sqp, control.cancel);
-                RunOutcome::from_sqp(*index, x0.clone(), r)
-            })
-            .collect();
+        let outcomes = run();
         if cancelled() {
             return Err(StudyError::Cancelled);
         }
@@ -346,6 +342,48 @@ impl Refiner<'_> {
             .save(&key, &record)
             .map_err(StudyError::Checkpoint)?;
         Ok(record.outcomes)
+    }
+
+    /// The unit `key`: SQP at the final resolution from each of `starts`,
+    /// by the point's refinement method.
+    pub(super) fn refine(
+        &self,
+        plan: &PointPlan,
+        key: String,
+        starts: Vec<(usize, Vec<f64>)>,
+    ) -> Result<Vec<RunOutcome>, StudyError> {
+        self.unit(key, || self.runs(&plan.refinement_problem(), plan, &starts))
+    }
+
+    /// The unit `key`: the runs of [`Refiner::refine`] (its method and SQP
+    /// settings) at the search resolution.
+    pub(super) fn screen(
+        &self,
+        plan: &PointPlan,
+        key: String,
+        starts: Vec<(usize, Vec<f64>)>,
+    ) -> Result<Vec<RunOutcome>, StudyError> {
+        self.unit(key, || {
+            self.runs(&plan.problem(&plan.search_model), plan, &starts)
+        })
+    }
+
+    /// Refinement runs from each of `starts` on `problem`, in parallel.
+    fn runs(
+        &self,
+        problem: &FlightProblem,
+        plan: &PointPlan,
+        starts: &[(usize, Vec<f64>)],
+    ) -> Vec<RunOutcome> {
+        let method = plan.point.spec.search.refinement;
+        let sqp = &self.settings.final_sqp;
+        starts
+            .par_iter()
+            .map(|(index, x0)| {
+                let r = refine_run(problem, method, x0, sqp, self.control.cancel);
+                RunOutcome::from_sqp(*index, x0.clone(), r)
+            })
+            .collect()
     }
 }
 
@@ -367,52 +405,6 @@ fn refine_distinct(
             refiner.refine(plan, refine_key(plan.point.index), starts)
         })
         .collect()
-}
-
-/// Step 3, continuation along the sweep: a point's converged minima seed its
-/// speed neighbours in the same group and the points at the same speed in
-/// the other groups, when they optimise the same variables; minima a point
-/// already has are not run again.
-fn warm_starts(
-    plans: &[PointPlan],
-    refined: &[Vec<RunOutcome>],
-    refiner: &Refiner,
-) -> Result<Vec<Vec<RunOutcome>>, StudyError> {
-    let tol = refiner.settings.dedupe_tolerance;
-    plans
-        .par_iter()
-        .map(|plan| {
-            let me = plan.point.index;
-            let mut starts: Vec<(usize, Vec<f64>)> = Vec::new();
-            for other in plans
-                .iter()
-                .filter(|other| is_donor(&other.point, &plan.point))
-            {
-                let n = other.point.index;
-                for o in refined[n].iter().filter(|o| o.converged) {
-                    let known = refined[me].iter().any(|k| max_distance(&k.x, &o.x) <= tol)
-                        || starts.iter().any(|(_, x)| max_distance(x, &o.x) <= tol);
-                    if !known {
-                        starts.push((WARM_START_BASE + n * 1000 + o.start % 1000, o.x.clone()));
-                    }
-                }
-            }
-            if starts.is_empty() {
-                return Ok(Vec::new());
-            }
-            refiner.refine(plan, warm_key(me), starts)
-        })
-        .collect()
-}
-
-/// Whether point `q`'s minima seed point `p` (see [`warm_starts`]).
-fn is_donor(q: &PointSpec, p: &PointSpec) -> bool {
-    let same_group_neighbour = q.group == p.group
-        && q.speed.is_some()
-        && (q.index + 1 == p.index || p.index + 1 == q.index);
-    let same_speed_elsewhere = q.group != p.group && q.speed == p.speed;
-    (same_group_neighbour || same_speed_elsewhere)
-        && q.variables.free_variables() == p.variables.free_variables()
 }
 
 /// Step 4's results: the points, their tables and the study's summary.

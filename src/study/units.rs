@@ -1,6 +1,7 @@
 //! The checkpointed units of an optimisation study's work and their keys:
 //! chunks of [`CHUNK`] mesh starts of a sweep point (`pPPP-cCCCC`), a
-//! point's refinement (`pPPP-refine`) and its warm starts (`pPPP-warm`); the
+//! point's refinement (`pPPP-refine`) and its warm starts (`pPPP-warm`, and
+//! `pPPP-warm-search` at the search resolution); the
 //! search units of a study, and which of them a run covers ([`Scope`]).
 //! Pure: needs no bird and runs nothing; shards and merges agree on it.
 
@@ -82,6 +83,12 @@ pub const WARM_START_BASE: usize = 1_000_000;
 /// Checkpoint key of a point's warm-start refinement.
 pub fn warm_key(point: usize) -> String {
     format!("p{point:03}-warm")
+}
+
+/// Checkpoint key of a point's warm starts at the search resolution
+/// (`search.warm_starts=screened`, `super::warm`).
+pub fn warm_search_key(point: usize) -> String {
+    format!("p{point:03}-warm-search")
 }
 
 /// Checkpoint key of a search chunk.
