@@ -5,7 +5,7 @@
 //! keeps the thesis's mesh as the set of starts and the same minima; the
 //! previous methods stay reachable (`--set search.derivatives=finite-difference`,
 //! `search.qp=clarabel`, `search.early_stop=false`, `search.refinement=central`,
-//! `search.polish=false`)
+//! `search.polish=false`, `search.warm_starts=final`)
 //! for side-by-side checks.
 
 use serde::{Deserialize, Serialize};
@@ -76,6 +76,40 @@ impl Refinement {
 
 parse_by_name!(Refinement, "refinement", name);
 
+/// How the warm starts (a neighbouring point's minima as starts,
+/// `study::warm`) are run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum WarmStarts {
+    /// First at the search resolution as the refinement runs; only
+    /// those that do not end `QpFailed` there run again at the final
+    /// resolution, from the same start (the default).
+    Screened,
+    /// Every warm start refined at the final resolution, the method before
+    /// issue 16's acceleration work.
+    Final,
+}
+
+impl WarmStarts {
+    /// Every method, for help texts.
+    pub const ALL: [WarmStarts; 2] = [WarmStarts::Screened, WarmStarts::Final];
+
+    /// Every warm start at the final resolution, the method before.
+    pub fn previous() -> Self {
+        WarmStarts::Final
+    }
+
+    /// `--set search.warm_starts` name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            WarmStarts::Screened => "screened",
+            WarmStarts::Final => "final",
+        }
+    }
+}
+
+parse_by_name!(WarmStarts, "warm-start method", name);
+
 /// The methods of one study's search (`--set search.*`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SearchMethod {
@@ -94,6 +128,10 @@ pub struct SearchMethod {
     /// spec without it ran without.
     #[serde(default)]
     pub polish: bool,
+    /// How the warm starts run; a stored spec without it ran
+    /// [`WarmStarts::Final`].
+    #[serde(default = "WarmStarts::previous")]
+    pub warm_starts: WarmStarts,
 }
 
 impl Default for SearchMethod {
@@ -120,6 +158,7 @@ impl Default for SearchMethod {
             early_stop: true,
             refinement: Refinement::Central,
             polish: false,
+            warm_starts: WarmStarts::Screened,
         }
     }
 }
@@ -134,11 +173,12 @@ impl SearchMethod {
             early_stop: false,
             refinement: Refinement::previous(),
             polish: false,
+            warm_starts: WarmStarts::previous(),
         }
     }
 
     /// The `--set` keys, with their value syntax.
-    pub fn keys() -> [(&'static str, String); 5] {
+    pub fn keys() -> [(&'static str, String); 6] {
         let names = |all: &[&str]| all.join(" | ");
         [
             (
@@ -152,6 +192,10 @@ impl SearchMethod {
                 names(&Refinement::ALL.map(|r| r.name())),
             ),
             ("search.polish", "true | false".into()),
+            (
+                "search.warm_starts",
+                names(&WarmStarts::ALL.map(|w| w.name())),
+            ),
         ]
     }
 
@@ -174,6 +218,12 @@ impl SearchMethod {
             "search.polish" => self.polish = parse_bool(key, value)?,
             "search.refinement" => {
                 self.refinement = value.parse().map_err(|source| SetError::Name {
+                    key: key.into(),
+                    source,
+                })?
+            }
+            "search.warm_starts" => {
+                self.warm_starts = value.parse().map_err(|source| SetError::Name {
                     key: key.into(),
                     source,
                 })?
