@@ -2,7 +2,10 @@
 //! against the previous iteration (`MomentumMethod::Broyden`): the same
 //! fixed point within the tolerance, and that fixed point satisfies the
 //! momentum balance of eqs 56 and 60, `2ρ A_d |V1 + v| v = F̄1`, on random
-//! points of the optimiser's bounds (thesis Table 2).
+//! points of the optimiser's bounds (thesis Table 2). And the start from a
+//! nearby point's end (`WingModel::evaluate_from`, the finite-difference
+//! gradients' perturbed points) against the start from the balance guess:
+//! the same fixed point, in fewer passes.
 
 use wingbeat::model::momentum::{disk_area_m2, MomentumMethod};
 use wingbeat::model::*;
@@ -99,4 +102,123 @@ fn newton_start_finds_the_same_fixed_point() {
         assert!(both >= 100, "{both} points converged");
         assert!(passes[0] < passes[1], "passes {passes:?}");
     }
+}
+
+/// A point drawn uniformly from the optimiser's default bounds (thesis
+/// Table 2; speed 0–25 m/s), `T_d = 0.5`, in [`Variable::ALL`] order.
+fn point_in_bounds(u: &mut Uniform) -> [f64; 7] {
+    Variable::ALL.map(|v| match v {
+        Variable::DownstrokeRatio => 0.5,
+        _ => {
+            let (lo, hi) = v.default_bounds();
+            lo + (hi - lo) * u.next()
+        }
+    })
+}
+
+/// The model's inputs at the physical values `x` ([`Variable::ALL`] order).
+fn inputs(x: &[f64; 7]) -> (Kinematics, FlightCondition) {
+    let at = |v: Variable| x[v.index()];
+    let kinematics = Kinematics {
+        frequency_hz: at(Variable::FrequencyHz),
+        elevation_deg: at(Variable::ElevationDeg),
+        pronation_deg: at(Variable::PronationDeg),
+        stroke_plane_deg: at(Variable::StrokePlaneDeg),
+        extension: at(Variable::Extension),
+        downstroke_ratio: at(Variable::DownstrokeRatio),
+    };
+    (kinematics, FlightCondition::level(at(Variable::SpeedMs)))
+}
+
+/// The perturbed points of the search's forward differences
+/// (`x + h e_i`, h = 1e-6 of each variable's range) evaluated with the
+/// momentum iteration started from where their base point's ended
+/// (`WingModel::evaluate_from`, the default search's `search.fd_warm_start`)
+/// reach the same fixed point as started from the balance guess (the
+/// previous method) — |Δv| < 1e-10 m/s, the power within 1e-9 relative —
+/// at Table 4 and at random points of the bounds, in fewer passes.
+#[test]
+fn a_start_from_the_base_point_finds_the_same_fixed_point_in_fewer_passes() {
+    let bird = Bird::pigeon();
+    let resolution = Resolution {
+        elements: 8,
+        timesteps: 64,
+    };
+    let model = WingModel::new(&bird, resolution).unwrap();
+    let options = EvalOptions {
+        momentum_tolerance_ms: 1e-12,
+        ..EvalOptions::default()
+    };
+    let table_4 = {
+        let mut x = [0.0; 7];
+        let k = Kinematics::TABLE_4;
+        for (v, value) in [
+            (Variable::SpeedMs, 12.1),
+            (Variable::FrequencyHz, k.frequency_hz),
+            (Variable::ElevationDeg, k.elevation_deg),
+            (Variable::PronationDeg, k.pronation_deg),
+            (Variable::StrokePlaneDeg, k.stroke_plane_deg),
+            (Variable::Extension, k.extension),
+            (Variable::DownstrokeRatio, k.downstroke_ratio),
+        ] {
+            x[v.index()] = value;
+        }
+        x
+    };
+    let mut u = Uniform(0x9e37_79b9_7f4a_7c15);
+    let (mut perturbed, mut passes) = (0usize, [0usize; 3]); // base, cold, warm
+    let mut table_4_passes = [0usize; 3];
+    for i in 0..60 {
+        let x = if i == 0 {
+            table_4
+        } else {
+            point_in_bounds(&mut u)
+        };
+        let (k, c) = inputs(&x);
+        let (base, end) = model.evaluate_from(&k, &c, &options, None).unwrap();
+        if !base.converged {
+            continue;
+        }
+        for v in Variable::ALL {
+            let (lo, hi) = v.default_bounds();
+            let mut xp = x;
+            let h = 1e-6 * (hi - lo);
+            xp[v.index()] += if x[v.index()] + h <= hi { h } else { -h };
+            let (kp, cp) = inputs(&xp);
+            let cold = model.evaluate(&kp, &cp, &options).unwrap();
+            let (warm, _) = model.evaluate_from(&kp, &cp, &options, Some(&end)).unwrap();
+            assert!(cold.converged && warm.converged, "{xp:?}");
+            let dv = (warm.induced_velocity_ms[0] - cold.induced_velocity_ms[0])
+                .hypot(warm.induced_velocity_ms[1] - cold.induced_velocity_ms[1]);
+            assert!(dv < 1e-10, "{xp:?}: |Δv| = {dv:e}");
+            let dp = (warm.power_w - cold.power_w).abs();
+            assert!(
+                dp <= 1e-9 * cold.power_w.abs().max(1.0),
+                "{xp:?}: ΔP = {dp:e}"
+            );
+            let counts = [
+                base.momentum_passes,
+                cold.momentum_passes,
+                warm.momentum_passes,
+            ];
+            for (total, n) in passes.iter_mut().zip(counts) {
+                *total += n;
+            }
+            if i == 0 {
+                for (total, n) in table_4_passes.iter_mut().zip(counts) {
+                    *total += n;
+                }
+            }
+            perturbed += 1;
+        }
+    }
+    let mean = |p: [usize; 3], n: usize| p.map(|p| p as f64 / n as f64);
+    let all = mean(passes, perturbed);
+    let t4 = mean(table_4_passes, Variable::ALL.len());
+    eprintln!(
+        "passes per evaluation (base, perturbed from the balance guess, perturbed from the base): \
+         Table 4 {t4:?}; {perturbed} perturbed points {all:?}"
+    );
+    assert!(perturbed >= 40 * Variable::ALL.len(), "{perturbed}");
+    assert!(all[2] < 0.6 * all[1], "{all:?}");
 }

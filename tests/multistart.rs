@@ -30,6 +30,7 @@ impl<F: Fn(&[f64]) -> (f64, Vec<f64>) + Sync> Problem for Scaled<F> {
         Ok(Evaluation {
             objective,
             constraints,
+            warm_start: None,
         })
     }
 }

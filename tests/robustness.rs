@@ -59,6 +59,7 @@ impl Problem for Counted {
         Ok(Evaluation {
             objective,
             constraints,
+            warm_start: None,
         })
     }
     fn gradients(&self, x: &[f64]) -> Option<Gradients> {

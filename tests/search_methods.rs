@@ -1,7 +1,8 @@
 //! The default search (the active-set QP and early stopping, with finite
 //! differences) finds the same minima as the methods before it
 //! (`search.derivatives=finite-difference`, `search.qp=clarabel`,
-//! `search.early_stop=false`, `search.refinement=central`) on the chapter-5 studies at reduced settings,
+//! `search.early_stop=false`, `search.refinement=central`, `search.fd_warm_start=false`)
+//! on the chapter-5 studies at reduced settings,
 //! and its results are bit-identical for any number of threads
 //! (docs/performance.md).
 
@@ -24,6 +25,7 @@ const PREVIOUS: &[&str] = &[
     "search.qp=clarabel",
     "search.early_stop=false",
     "search.refinement=central",
+    "search.fd_warm_start=false",
 ];
 
 /// One study of each chapter-5 kind, one part each (parts dropped), a few points.

@@ -40,6 +40,7 @@ impl<F: Fn(&[f64]) -> (f64, Vec<f64>) + Sync> Problem for Fun<F> {
         Ok(Evaluation {
             objective,
             constraints,
+            warm_start: None,
         })
     }
 }

@@ -33,7 +33,7 @@ use super::kernel;
 use super::kinematics::{FlightCondition, Kinematics};
 use super::momentum::{
     disk_area_m2, induced_velocity, momentum_map_jacobian, solve_fixed_point, solve_from,
-    Convergence, FirstPass, MomentumMethod,
+    solve_near, Convergence, FirstPass, MomentumMethod, MomentumStart,
 };
 use super::planform::Elements;
 use super::result::Evaluation;
@@ -89,6 +89,18 @@ pub(super) fn to_array(m: &Matrix3<f64>) -> Mat {
         [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
         [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
     ]
+}
+
+/// What the momentum iteration of one evaluation solves for: the wingbeat
+/// and condition (whose beat is in the workspace), the physics, the disk
+/// area and the tolerance `|Δv_i|` (m/s).
+#[derive(Clone, Copy)]
+struct MomentumProblem<'a> {
+    kinematics: &'a Kinematics,
+    condition: &'a FlightCondition,
+    variant: Variant,
+    disk_area: f64,
+    tolerance: f64,
 }
 
 /// Per element and time point `[n * N_j + j]`, recorded for the histories.
@@ -170,7 +182,27 @@ impl WingModel {
         condition: &FlightCondition,
         options: &EvalOptions,
     ) -> Result<Evaluation, RangeError> {
-        with_thread_workspace(|ws| self.evaluate_with(kinematics, condition, options, ws))
+        self.evaluate_from(kinematics, condition, options, None)
+            .map(|(evaluation, _)| evaluation)
+    }
+
+    /// [`evaluate`](Self::evaluate) with the momentum iteration started
+    /// from `start`, where the iteration of a nearby evaluation ended
+    /// ([`solve_near`]; `None`: from the balance guess, as `evaluate`), and
+    /// where this one's ended, to start the next from. The optimiser's
+    /// finite-difference gradients start each perturbed point from its base
+    /// point's end: two or three passes instead of six to nine, the same
+    /// fixed point within the tolerance.
+    pub fn evaluate_from(
+        &self,
+        kinematics: &Kinematics,
+        condition: &FlightCondition,
+        options: &EvalOptions,
+        start: Option<&MomentumStart>,
+    ) -> Result<(Evaluation, MomentumStart), RangeError> {
+        with_thread_workspace(|ws| {
+            self.evaluate_from_with(kinematics, condition, options, start, ws)
+        })
     }
 
     /// [`evaluate`](Self::evaluate) with the caller's scratch memory. The
@@ -182,6 +214,20 @@ impl WingModel {
         options: &EvalOptions,
         workspace: &mut Workspace,
     ) -> Result<Evaluation, RangeError> {
+        self.evaluate_from_with(kinematics, condition, options, None, workspace)
+            .map(|(evaluation, _)| evaluation)
+    }
+
+    /// [`evaluate_from`](Self::evaluate_from) with the caller's scratch
+    /// memory, which the result does not depend on.
+    pub fn evaluate_from_with(
+        &self,
+        kinematics: &Kinematics,
+        condition: &FlightCondition,
+        options: &EvalOptions,
+        start: Option<&MomentumStart>,
+        workspace: &mut Workspace,
+    ) -> Result<(Evaluation, MomentumStart), RangeError> {
         kinematics.validate()?;
         condition.validate()?;
         let ws = workspace;
@@ -207,54 +253,26 @@ impl WingModel {
             v.resize(n_t, 0.0);
         }
 
-        let gamma = kinematics.stroke_plane_deg.to_radians();
-        let speed = condition.speed_ms;
-        let freestream1 = [speed * gamma.cos(), speed * gamma.sin()]; // R_γ V∞ x̂0
         let disk_area = disk_area_m2(kinematics.elevation_deg.to_radians(), bird.wing_length_m);
-        let rho = bird.air_density_kg_m3;
-
-        let (induced, convergence) = if !variant.has_aerodynamics() {
-            ([0.0, 0.0], trivially_converged())
+        let (end, convergence) = if !variant.has_aerodynamics() {
+            (MomentumStart::at([0.0, 0.0]), trivially_converged())
         } else if !variant.has_induced_velocity() {
             match self.kernel {
                 Kernel::Reference => self.blade_pass(ws, [0.0, 0.0], variant),
                 Kernel::Fast => self.fast_pass(ws, [0.0, 0.0], variant),
             };
-            ([0.0, 0.0], trivially_converged())
+            (MomentumStart::at([0.0, 0.0]), trivially_converged())
         } else {
-            // Start from the induced velocity the balance force would induce: the
-            // optimiser evaluates near balance, where this is within a few per
-            // cent of the answer; elsewhere it is as good a start as zero.
-            let guess = self.balance_guess(kinematics, condition, freestream1, disk_area);
-            // Both wings: x1 and z1 double, y1 cancels.
-            let momentum = |f1: [f64; 2]| {
-                induced_velocity([2.0 * f1[0], 2.0 * f1[1]], freestream1, rho, disk_area)
+            let problem = MomentumProblem {
+                kinematics,
+                condition,
+                variant,
+                disk_area,
+                tolerance: options.momentum_tolerance_ms,
             };
-            let (tolerance, max) = (options.momentum_tolerance_ms, MAX_MOMENTUM_PASSES);
-            match (self.kernel, self.momentum) {
-                (Kernel::Reference, _) => solve_fixed_point(guess, tolerance, max, |v| {
-                    momentum(self.blade_pass(ws, v, variant))
-                }),
-                (Kernel::Fast, MomentumMethod::Broyden) => {
-                    solve_fixed_point(guess, tolerance, max, |v| {
-                        momentum(self.fast_pass(ws, v, variant))
-                    })
-                }
-                (Kernel::Fast, MomentumMethod::Newton) => {
-                    let (force, force_jacobian) = self.newton_pass(ws, guess, variant);
-                    let g = momentum(force);
-                    let both_wings = force_jacobian.map(|d| 2.0 * d);
-                    let first = FirstPass {
-                        v: guess,
-                        g,
-                        jacobian: momentum_map_jacobian(g, both_wings, freestream1, rho, disk_area),
-                    };
-                    solve_from(first, tolerance, max, |v| {
-                        momentum(self.fast_pass(ws, v, variant))
-                    })
-                }
-            }
+            self.solve_momentum(ws, &problem, start)
         };
+        let induced = end.v;
         // The last pass was at `induced` (solve_fixed_point guarantees it), so
         // the group sums belong to the converged state.
         self.finish_loads(ws, variant.has_aerodynamics());
@@ -274,7 +292,71 @@ impl WingModel {
             };
             eval.histories = Some(self.histories(&context, ws, alpha));
         }
-        Ok(eval)
+        Ok((eval, end))
+    }
+
+    /// The blade-element ↔ momentum iteration (Fig 17) of `problem`, from
+    /// `start` if given ([`solve_near`]), otherwise from the balance guess
+    /// by [`Self::momentum`]'s method.
+    fn solve_momentum(
+        &self,
+        ws: &mut Workspace,
+        problem: &MomentumProblem,
+        start: Option<&MomentumStart>,
+    ) -> (MomentumStart, Convergence) {
+        let MomentumProblem {
+            kinematics,
+            condition,
+            variant,
+            disk_area,
+            tolerance,
+        } = *problem;
+        let gamma = kinematics.stroke_plane_deg.to_radians();
+        let speed = condition.speed_ms;
+        let freestream1 = [speed * gamma.cos(), speed * gamma.sin()]; // R_γ V∞ x̂0
+        let rho = self.bird.air_density_kg_m3;
+        // Both wings: x1 and z1 double, y1 cancels.
+        let momentum = |f1: [f64; 2]| {
+            induced_velocity([2.0 * f1[0], 2.0 * f1[1]], freestream1, rho, disk_area)
+        };
+        let max = MAX_MOMENTUM_PASSES;
+        if let Some(start) = start {
+            return match self.kernel {
+                Kernel::Reference => solve_near(start, tolerance, max, |v| {
+                    momentum(self.blade_pass(ws, v, variant))
+                }),
+                Kernel::Fast => solve_near(start, tolerance, max, |v| {
+                    momentum(self.fast_pass(ws, v, variant))
+                }),
+            };
+        }
+        // Start from the induced velocity the balance force would induce: the
+        // optimiser evaluates near balance, where this is within a few per
+        // cent of the answer; elsewhere it is as good a start as zero.
+        let guess = self.balance_guess(kinematics, condition, freestream1, disk_area);
+        match (self.kernel, self.momentum) {
+            (Kernel::Reference, _) => solve_fixed_point(guess, tolerance, max, |v| {
+                momentum(self.blade_pass(ws, v, variant))
+            }),
+            (Kernel::Fast, MomentumMethod::Broyden) => {
+                solve_fixed_point(guess, tolerance, max, |v| {
+                    momentum(self.fast_pass(ws, v, variant))
+                })
+            }
+            (Kernel::Fast, MomentumMethod::Newton) => {
+                let (force, force_jacobian) = self.newton_pass(ws, guess, variant);
+                let g = momentum(force);
+                let both_wings = force_jacobian.map(|d| 2.0 * d);
+                let first = FirstPass {
+                    v: guess,
+                    g,
+                    jacobian: momentum_map_jacobian(g, both_wings, freestream1, rho, disk_area),
+                };
+                solve_from(first, tolerance, max, |v| {
+                    momentum(self.fast_pass(ws, v, variant))
+                })
+            }
+        }
     }
 
     /// Momentum-theory induced velocity for the force the bird balance requires.

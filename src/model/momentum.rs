@@ -17,7 +17,9 @@
 //! We take the smallest non-negative root. The outer blade-element ↔ momentum
 //! loop (Fig 17) is a fixed point `v = G(v)`, solved here by Broyden's method
 //! with a fixed-point fallback, or started from the exact Jacobian of the
-//! first pass ([`MomentumMethod::Newton`], not the default).
+//! first pass ([`MomentumMethod::Newton`], not the default), or from where
+//! the iteration of a nearby point ended ([`solve_near`]: the perturbed
+//! points of the optimiser's finite-difference gradients).
 
 /// How the blade-element ↔ momentum iteration solves `v = G(v)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -162,14 +164,15 @@ pub struct Convergence {
 /// Broyden's ("good") method on `r(v) = G(v) − v`, starting from `v0` with the
 /// Jacobian `−I` (so the first step is a plain fixed-point step); a step that
 /// does not reduce `|r|` is halved, and after three halvings the Jacobian is
-/// reset. Returns the last point evaluated by `pass`, which is the converged
-/// one on success, so the caller's scratch state belongs to it.
+/// reset. Returns where the iteration ended: the last point evaluated by
+/// `pass`, which is the converged one on success, so the caller's scratch
+/// state belongs to it, and Broyden's Jacobian there.
 pub fn solve_fixed_point(
     v0: [f64; 2],
     tolerance: f64,
     max_passes: usize,
     mut pass: impl FnMut([f64; 2]) -> [f64; 2],
-) -> ([f64; 2], Convergence) {
+) -> (MomentumStart, Convergence) {
     let g0 = pass(v0);
     let first = FirstPass {
         v: v0,
@@ -177,6 +180,28 @@ pub fn solve_fixed_point(
         jacobian: None,
     };
     solve_from(first, tolerance, max_passes, pass)
+}
+
+/// Where an iteration ended, to start another one near it
+/// ([`solve_near`]): the induced velocity and Broyden's estimate of the
+/// Jacobian of `r(v) = G(v) − v` there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MomentumStart {
+    /// The last induced velocity of the iteration (m/s): the converged one
+    /// when it converged.
+    pub v: [f64; 2],
+    /// Broyden's estimate of `∂r/∂v` at `v` (row-major).
+    pub jacobian: [f64; 4],
+}
+
+impl MomentumStart {
+    /// The state of an iteration that made no step: `v`, Jacobian `−I`.
+    pub fn at(v: [f64; 2]) -> MomentumStart {
+        MomentumStart {
+            v,
+            jacobian: START_JACOBIAN,
+        }
+    }
 }
 
 /// The first blade-element pass of the iteration, made by the caller: at
@@ -200,20 +225,55 @@ pub fn solve_from(
     first: FirstPass,
     tolerance: f64,
     max_passes: usize,
-    mut pass: impl FnMut([f64; 2]) -> [f64; 2],
-) -> ([f64; 2], Convergence) {
-    let jac = match first.jacobian {
+    pass: impl FnMut([f64; 2]) -> [f64; 2],
+) -> (MomentumStart, Convergence) {
+    let jacobian = match first.jacobian {
         Some(j) if j.iter().all(|x| x.is_finite()) => [j[0] - 1.0, j[1], j[2], j[3] - 1.0],
         _ => START_JACOBIAN,
     };
+    iterate(first.v, first.g, jacobian, tolerance, max_passes, pass)
+}
+
+/// The iteration from where another one ended, at a nearby problem (the
+/// perturbed points of a finite-difference gradient, docs/performance.md):
+/// the first pass at `start.v`, then Broyden's method from
+/// `start.jacobian` (from `−I` if that is not finite). Near the fixed point
+/// it was taken at, the first step is nearly Newton's, so the iteration
+/// converges in two or three passes instead of six to nine, to the same
+/// fixed point within `tolerance`.
+pub fn solve_near(
+    start: &MomentumStart,
+    tolerance: f64,
+    max_passes: usize,
+    mut pass: impl FnMut([f64; 2]) -> [f64; 2],
+) -> (MomentumStart, Convergence) {
+    let g = pass(start.v);
+    let jacobian = if start.jacobian.iter().all(|x| x.is_finite()) {
+        start.jacobian
+    } else {
+        START_JACOBIAN
+    };
+    iterate(start.v, g, jacobian, tolerance, max_passes, pass)
+}
+
+/// Broyden's method on `r(v) = G(v) − v` from `v` (with `g = G(v)`, one
+/// pass) and the Jacobian estimate `jac` of `r`.
+fn iterate(
+    v: [f64; 2],
+    g: [f64; 2],
+    jac: [f64; 4],
+    tolerance: f64,
+    max_passes: usize,
+    mut pass: impl FnMut([f64; 2]) -> [f64; 2],
+) -> (MomentumStart, Convergence) {
     let mut it = Broyden {
         pass: &mut pass,
         passes: 1,
         max_passes,
         jac,
     };
-    let mut v = first.v;
-    let mut r = [first.g[0] - v[0], first.g[1] - v[1]];
+    let mut v = v;
+    let mut r = [g[0] - v[0], g[1] - v[1]];
     while norm(r) >= tolerance && it.passes < max_passes {
         let d = it.newton_step(r);
         match it.halving_search(v, r, d) {
@@ -233,7 +293,10 @@ pub fn solve_from(
     }
     let residual_ms = norm(r);
     (
-        v,
+        MomentumStart {
+            v,
+            jacobian: it.jac,
+        },
         Convergence {
             converged: residual_ms < tolerance,
             passes: it.passes,
@@ -456,15 +519,50 @@ mod tests {
     #[test]
     fn fixed_point_solver_converges_on_a_contraction() {
         let target = [0.3, 1.7];
-        let (v, conv) = solve_fixed_point([0.0, 0.0], 1e-12, 50, |v| {
+        let (end, conv) = solve_fixed_point([0.0, 0.0], 1e-12, 50, |v| {
             [
                 target[0] + 0.5 * (v[1] - target[1]),
                 target[1] - 0.4 * (v[0] - target[0]),
             ]
         });
         assert!(conv.converged);
+        let v = end.v;
         assert!((v[0] - target[0]).abs() < 1e-11 && (v[1] - target[1]).abs() < 1e-11);
         assert!(conv.passes < 10, "passes = {}", conv.passes);
+    }
+
+    #[test]
+    fn a_start_near_the_fixed_point_converges_in_fewer_passes_to_it() {
+        // A contraction with a cross-coupling, and the same map shifted by
+        // 1e-6 (a finite-difference perturbation of the model's inputs).
+        let map = |shift: f64| {
+            move |v: [f64; 2]| {
+                [
+                    0.3 + shift + 0.5 * (v[1] - 1.7) + 0.1 * (v[0] - 0.3).powi(2),
+                    1.7 - 0.4 * (v[0] - 0.3) + 0.05 * (v[1] - 1.7).powi(2),
+                ]
+            }
+        };
+        let (base, _) = solve_fixed_point([0.0, 0.0], 1e-12, 50, map(0.0));
+        let (cold, cold_conv) = solve_fixed_point([0.0, 0.0], 1e-12, 50, map(1e-6));
+        let (warm, warm_conv) = solve_near(&base, 1e-12, 50, map(1e-6));
+        assert!(cold_conv.converged && warm_conv.converged);
+        assert!(
+            warm_conv.passes < cold_conv.passes,
+            "{warm_conv:?} {cold_conv:?}"
+        );
+        assert!(warm_conv.passes <= 4, "{warm_conv:?}");
+        for c in 0..2 {
+            assert!((warm.v[c] - cold.v[c]).abs() < 1e-11, "{warm:?} {cold:?}");
+        }
+        // Without a usable Jacobian it is the iteration from −I at v.
+        let broken = MomentumStart {
+            jacobian: [f64::NAN; 4],
+            ..base
+        };
+        let (from_broken, _) = solve_near(&broken, 1e-12, 50, map(1e-6));
+        let (plain, _) = solve_fixed_point(base.v, 1e-12, 50, map(1e-6));
+        assert_eq!(from_broken, plain);
     }
 
     #[test]

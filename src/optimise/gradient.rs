@@ -22,7 +22,10 @@
 //! next one is tried, reusing evaluations already made. The one-sided
 //! second-order stencils cost the same two evaluations as the central one
 //! (e₀ is already known), so a point on a bound costs nothing extra.
-//! Objective and Jacobian come from the same evaluations.
+//! Objective and Jacobian come from the same evaluations. The perturbed
+//! points are evaluated near the base point ([`Problem::evaluate_near`]
+//! with the base evaluation's warm start), so a problem with an inner
+//! iteration starts it from where the base point's ended.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -171,7 +174,7 @@ impl<P: Problem + ?Sized> Column<'_, '_, P> {
             [0, 1, 2, 3, 4]
         };
         for st in order.iter().map(|&k| &STENCILS[k]) {
-            if self.fits(st) && self.evaluate(st, &mut cache) {
+            if self.fits(st) && self.evaluate(st, base, &mut cache) {
                 return Some(self.apply(st, base, &cache));
             }
         }
@@ -186,14 +189,20 @@ impl<P: Problem + ?Sized> Column<'_, '_, P> {
         })
     }
 
-    /// Evaluate the points of `st` not yet in `cache`; false if one failed.
-    fn evaluate(&self, st: &Stencil, cache: &mut [Option<Option<Evaluation>>; 4]) -> bool {
+    /// Evaluate the points of `st` not yet in `cache`, near `base`
+    /// ([`Evaluator::evaluate_near`]); false if one failed.
+    fn evaluate(
+        &self,
+        st: &Stencil,
+        base: &Evaluation,
+        cache: &mut [Option<Option<Evaluation>>; 4],
+    ) -> bool {
         for &k in st.offsets {
             let s = slot(k);
             if cache[s].is_none() {
                 let mut xp = self.x.to_vec();
                 xp[self.i] = self.x[self.i] + f64::from(k) * self.h;
-                cache[s] = Some(self.ev.evaluate(&xp));
+                cache[s] = Some(self.ev.evaluate_near(&xp, base));
             }
             if matches!(cache[s], Some(None)) {
                 return false;

@@ -49,6 +49,7 @@
 //!         Ok(Evaluation {
 //!             objective: (x[0] - 2.0).powi(2) + (x[1] - 1.0).powi(2),
 //!             constraints: vec![x[0] + x[1] - 1.0],
+//!             warm_start: None,
 //!         })
 //!     }
 //! }
@@ -75,7 +76,7 @@ mod tests;
 
 pub use bfgs::{BfgsUpdate, DampedBfgs};
 pub use mesh::mesh_points;
-pub use problem::{EvalFailure, Evaluation, Gradients, Problem};
+pub use problem::{EvalFailure, Evaluation, Gradients, Problem, WarmStart};
 pub use qp::QpMethod;
 pub use result::{SqpDiagnostics, SqpResult, StopReason};
 pub use settings::{SettingsError, SqpSettings, SqpSettingsBuilder};

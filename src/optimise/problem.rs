@@ -11,7 +11,21 @@ pub struct Evaluation {
     /// Equality-constraint residuals c(x) (length m); the solver drives
     /// them to zero.
     pub constraints: Vec<f64>,
+    /// Where the problem's inner solve ended at this point, if it has one
+    /// and wants its finite-difference neighbours started from there
+    /// ([`Problem::evaluate_near`]); `None` otherwise.
+    pub warm_start: Option<WarmStart>,
 }
+
+/// The state of a problem's inner iteration at an evaluated point (the
+/// flight problem's: the converged induced velocity and Broyden's
+/// Jacobian), opaque to the solver, which only hands it back to
+/// [`Problem::evaluate_near`] for the points of a finite-difference stencil
+/// around that point. A value, not a cache: an evaluation near a point
+/// depends on that point's evaluation only, so results do not depend on
+/// the order or the thread evaluations run in.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WarmStart(pub Vec<f64>);
 
 /// The model could not be evaluated at a point (e.g. an inner solve did
 /// not converge, or the point is outside the model's domain).
@@ -76,6 +90,16 @@ pub trait Problem: Sync {
     /// shortens the step, and never panics.
     fn evaluate(&self, x: &[f64]) -> Result<Evaluation, EvalFailure>;
 
+    /// [`evaluate`](Self::evaluate) at `x` near a point whose evaluation
+    /// carried `near` ([`Evaluation::warm_start`]): the finite-difference
+    /// stencils call this for their perturbed points, so a problem with an
+    /// inner iteration can start it from where the base point's ended. It
+    /// must return what `evaluate(x)` returns up to that iteration's
+    /// tolerance. The default is `evaluate(x)`.
+    fn evaluate_near(&self, x: &[f64], _near: &WarmStart) -> Result<Evaluation, EvalFailure> {
+        self.evaluate(x)
+    }
+
     /// Optional analytic first derivatives at `x`.
     ///
     /// The default returns `None`, in which case the solver uses finite
@@ -113,7 +137,23 @@ impl<'a, P: Problem + ?Sized> Evaluator<'a, P> {
     /// or is unusable.
     pub(crate) fn evaluate(&self, x: &[f64]) -> Option<Evaluation> {
         self.count.fetch_add(1, Ordering::Relaxed);
-        match self.problem.evaluate(x) {
+        self.usable(self.problem.evaluate(x))
+    }
+
+    /// [`evaluate`](Self::evaluate) at `x`, a point of a finite-difference
+    /// stencil around the point evaluated as `base`
+    /// ([`Problem::evaluate_near`] when `base` carries a warm start).
+    pub(crate) fn evaluate_near(&self, x: &[f64], base: &Evaluation) -> Option<Evaluation> {
+        self.count.fetch_add(1, Ordering::Relaxed);
+        match &base.warm_start {
+            Some(near) => self.usable(self.problem.evaluate_near(x, near)),
+            None => self.usable(self.problem.evaluate(x)),
+        }
+    }
+
+    /// The evaluation if it succeeded with m constraints and finite values.
+    fn usable(&self, result: Result<Evaluation, EvalFailure>) -> Option<Evaluation> {
+        match result {
             Ok(e)
                 if e.constraints.len() == self.m
                     && e.objective.is_finite()

@@ -59,6 +59,7 @@ impl Problem for Counted {
         Ok(Evaluation {
             objective,
             constraints,
+            warm_start: None,
         })
     }
 }
@@ -177,4 +178,62 @@ fn bfgs_damps_negative_curvature_and_skips_zero_steps() {
     );
     assert!(b.matrix().clone().cholesky().is_some());
     assert_eq!(b.update(&DVector::zeros(2), &s), BfgsUpdate::Skipped);
+}
+
+/// Records where [`Problem::evaluate_near`] is called and from which base.
+struct Near {
+    calls: std::sync::Mutex<Vec<(Vec<f64>, WarmStart)>>,
+}
+
+impl Problem for Near {
+    fn dimension(&self) -> usize {
+        2
+    }
+    fn equality_count(&self) -> usize {
+        1
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![0.0; 2], vec![1.0; 2])
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, EvalFailure> {
+        Ok(Evaluation {
+            objective: x[0] * x[0] + 3.0 * x[1],
+            constraints: vec![x[0] - x[1]],
+            warm_start: Some(WarmStart(x.to_vec())),
+        })
+    }
+    fn evaluate_near(&self, x: &[f64], near: &WarmStart) -> Result<Evaluation, EvalFailure> {
+        self.calls.lock().unwrap().push((x.to_vec(), near.clone()));
+        self.evaluate(x)
+    }
+}
+
+/// Every perturbed point of a stencil, forward or central, is evaluated
+/// near the base point, with the base evaluation's warm start; the
+/// derivatives are those of plain evaluations.
+#[test]
+fn finite_difference_stencils_evaluate_near_their_base_point() {
+    let p = Near {
+        calls: Default::default(),
+    };
+    let ev = Evaluator::new(&p);
+    let (lower, upper) = p.bounds();
+    for (x, forward, points) in [
+        ([0.3, 0.6], true, 2),
+        ([0.3, 0.6], false, 4),
+        ([1.0, 0.6], false, 4),
+    ] {
+        p.calls.lock().unwrap().clear();
+        let base = ev.evaluate(&x).unwrap();
+        let d = derivatives(&ev, &x, &base, &lower, &upper, 1e-6, forward).unwrap();
+        let calls = p.calls.lock().unwrap();
+        assert_eq!(calls.len(), points, "{x:?} forward {forward}");
+        for (xp, near) in calls.iter() {
+            assert_eq!(near, base.warm_start.as_ref().unwrap());
+            let moved = xp.iter().zip(&x).filter(|(a, b)| a != b).count();
+            assert_eq!(moved, 1, "{xp:?}");
+        }
+        assert!((d.gradient[0] - 2.0 * x[0]).abs() < 1e-5 && (d.gradient[1] - 3.0).abs() < 1e-6);
+        assert!((d.jacobian[(0, 0)] - 1.0).abs() < 1e-6);
+    }
 }

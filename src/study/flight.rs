@@ -19,11 +19,12 @@ use serde::{Deserialize, Serialize};
 use super::error::FieldError;
 use super::method::Derivatives;
 use super::parse::closed_range;
+use crate::model::momentum::MomentumStart;
 use crate::model::named::parse_by_name;
 use crate::model::{
     EvalOptions, Evaluation, FlightCondition, Kinematics, Variable, Variant, WingModel,
 };
-use crate::optimise::{EvalFailure, Evaluation as SqpEvaluation, Gradients, Problem};
+use crate::optimise::{EvalFailure, Evaluation as SqpEvaluation, Gradients, Problem, WarmStart};
 
 /// Momentum-iteration tolerance used inside the optimiser (m/s): tight enough
 /// that the iteration adds no noise to finite-difference gradients.
@@ -204,6 +205,7 @@ pub struct FlightProblem<'a> {
     free: Vec<Variable>,
     weight_n: f64,
     derivatives: Derivatives,
+    fd_warm_start: bool,
 }
 
 /// The physical point and model evaluation behind a scaled point.
@@ -237,7 +239,18 @@ impl<'a> FlightProblem<'a> {
             free: variables.free_variables(),
             weight_n: model.bird().weight_n(),
             derivatives: Derivatives::FiniteDifference,
+            fd_warm_start: true,
         }
+    }
+
+    /// This problem with the perturbed points of its finite-difference
+    /// gradients started from where the base point's momentum iteration
+    /// ended (`true`, the default: [`Problem::evaluate_near`],
+    /// docs/performance.md) or from the balance guess like every other
+    /// evaluation (`false`, the method before).
+    pub fn with_fd_warm_start(mut self, warm: bool) -> Self {
+        self.fd_warm_start = warm;
+        self
     }
 
     /// This problem with its gradients by `derivatives` (by default finite
@@ -296,20 +309,52 @@ impl<'a> FlightProblem<'a> {
 
     /// Evaluate the model at a scaled point.
     pub fn point(&self, scaled: &[f64], histories: bool) -> Result<FlightPoint, EvalFailure> {
+        self.point_from(scaled, histories, None)
+            .map(|(point, _)| point)
+    }
+
+    /// [`point`](Self::point) with the momentum iteration started from
+    /// `start` ([`WingModel::evaluate_from`]), and where it ended.
+    fn point_from(
+        &self,
+        scaled: &[f64],
+        histories: bool,
+        start: Option<&MomentumStart>,
+    ) -> Result<(FlightPoint, MomentumStart), EvalFailure> {
         let values = self.variables.physical(scaled);
         let (kinematics, condition) = self.inputs(&values);
-        let evaluation = self
+        let (evaluation, end) = self
             .model
-            .evaluate(&kinematics, &condition, &self.options(histories))
+            .evaluate_from(&kinematics, &condition, &self.options(histories), start)
             .map_err(|e| EvalFailure::new(e.to_string()))?;
         self.check(&evaluation, condition.speed_ms)?;
         let cost = self
             .cost
             .value(evaluation.power_w, condition.speed_ms, self.descent_deg);
-        Ok(FlightPoint {
+        let point = FlightPoint {
             values,
             evaluation,
             cost,
+        };
+        Ok((point, end))
+    }
+
+    /// The scaled problem's evaluation at `scaled`, the momentum iteration
+    /// started from `start`; it carries where the iteration ended when
+    /// finite-difference neighbours are to start from there.
+    fn scaled_evaluation(
+        &self,
+        scaled: &[f64],
+        start: Option<&MomentumStart>,
+    ) -> Result<SqpEvaluation, EvalFailure> {
+        let (p, end) = self.point_from(scaled, false, start)?;
+        Ok(SqpEvaluation {
+            objective: p.cost / self.objective_scale(),
+            constraints: vec![
+                p.evaluation.fx_residual_n() / self.weight_n,
+                p.evaluation.fz_residual_n() / self.weight_n,
+            ],
+            warm_start: self.fd_warm_start.then(|| warm_start(&end)),
         })
     }
 
@@ -380,6 +425,24 @@ impl<'a> FlightProblem<'a> {
     }
 }
 
+/// The optimiser's opaque form of where a momentum iteration ended:
+/// `[v_x1, v_z1, J_00, J_01, J_10, J_11]`.
+fn warm_start(end: &MomentumStart) -> WarmStart {
+    let [v, j] = [&end.v[..], &end.jacobian[..]];
+    WarmStart([v, j].concat())
+}
+
+/// [`warm_start`] read back (`None` if it is not one).
+fn momentum_start(near: &WarmStart) -> Option<MomentumStart> {
+    match near.0[..] {
+        [v0, v1, j0, j1, j2, j3] => Some(MomentumStart {
+            v: [v0, v1],
+            jacobian: [j0, j1, j2, j3],
+        }),
+        _ => None,
+    }
+}
+
 /// Position of `v` in a [`Gradient`] row: `f, Φ, Θ, γ, E, T_d, V`.
 fn gradient_index(v: Variable) -> usize {
     match v {
@@ -402,14 +465,17 @@ impl Problem for FlightProblem<'_> {
     }
 
     fn evaluate(&self, x: &[f64]) -> Result<SqpEvaluation, EvalFailure> {
-        let p = self.point(x, false)?;
-        Ok(SqpEvaluation {
-            objective: p.cost / self.objective_scale(),
-            constraints: vec![
-                p.evaluation.fx_residual_n() / self.weight_n,
-                p.evaluation.fz_residual_n() / self.weight_n,
-            ],
-        })
+        self.scaled_evaluation(x, None)
+    }
+
+    /// The perturbed points of a finite-difference stencil: the momentum
+    /// iteration from where the base point's ended ([`solve_near`]: two or
+    /// three blade-element passes instead of six to nine, the same fixed
+    /// point to [`OPTIMISER_MOMENTUM_TOLERANCE_MS`]).
+    ///
+    /// [`solve_near`]: crate::model::momentum::solve_near
+    fn evaluate_near(&self, x: &[f64], near: &WarmStart) -> Result<SqpEvaluation, EvalFailure> {
+        self.scaled_evaluation(x, momentum_start(near).as_ref())
     }
 
     /// Exact gradients with [`Derivatives::Exact`]; otherwise `None`, and the

@@ -1,10 +1,13 @@
 //! How the multi-start search reaches its minima (docs/performance.md): the
 //! derivatives of the flight problem and of its refinement, the QP
-//! solver of the SQP subproblems, and whether a start stops early once it
-//! has entered the basin of a minimum its chunk already found. Every choice
+//! solver of the SQP subproblems, whether a start stops early once it
+//! has entered the basin of a minimum its chunk already found, and whether
+//! finite-difference neighbours start their momentum iteration from their
+//! base point's. Every choice
 //! keeps the thesis's mesh as the set of starts and the same minima; the
 //! previous methods stay reachable (`--set search.derivatives=finite-difference`,
-//! `search.qp=clarabel`, `search.early_stop=false`, `search.refinement=central`)
+//! `search.qp=clarabel`, `search.early_stop=false`, `search.refinement=central`,
+//! `search.fd_warm_start=false`)
 //! for side-by-side checks.
 
 use serde::{Deserialize, Serialize};
@@ -75,6 +78,13 @@ impl Refinement {
 
 parse_by_name!(Refinement, "refinement", name);
 
+/// The value of a `true | false` key.
+fn flag(key: &str, value: &str) -> Result<bool, SetError> {
+    value
+        .parse()
+        .map_err(|_| invalid(key, value, "give true or false"))
+}
+
 /// The methods of one study's search (`--set search.*`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SearchMethod {
@@ -88,6 +98,13 @@ pub struct SearchMethod {
     /// [`Refinement::Central`].
     #[serde(default = "Refinement::previous")]
     pub refinement: Refinement,
+    /// Start the momentum iteration of each finite-difference perturbed
+    /// point from where its base point's ended
+    /// ([`crate::model::momentum::solve_near`]) instead of from the
+    /// balance guess; a stored spec without it started every evaluation
+    /// from the balance guess.
+    #[serde(default)]
+    pub fd_warm_start: bool,
 }
 
 impl Default for SearchMethod {
@@ -108,6 +125,7 @@ impl Default for SearchMethod {
             qp: QpMethod::ActiveSet,
             early_stop: true,
             refinement: Refinement::Central,
+            fd_warm_start: true,
         }
     }
 }
@@ -121,11 +139,12 @@ impl SearchMethod {
             qp: QpMethod::Clarabel,
             early_stop: false,
             refinement: Refinement::previous(),
+            fd_warm_start: false,
         }
     }
 
     /// The `--set` keys, with their value syntax.
-    pub fn keys() -> [(&'static str, String); 4] {
+    pub fn keys() -> [(&'static str, String); 5] {
         let names = |all: &[&str]| all.join(" | ");
         [
             (
@@ -138,6 +157,7 @@ impl SearchMethod {
                 "search.refinement",
                 names(&Refinement::ALL.map(|r| r.name())),
             ),
+            ("search.fd_warm_start", "true | false".into()),
         ]
     }
 
@@ -156,11 +176,8 @@ impl SearchMethod {
                     .find(|q| q.name() == value)
                     .ok_or_else(|| invalid(key, value, "give active-set or clarabel"))?
             }
-            "search.early_stop" => {
-                self.early_stop = value
-                    .parse()
-                    .map_err(|_| invalid(key, value, "give true or false"))?
-            }
+            "search.early_stop" => self.early_stop = flag(key, value)?,
+            "search.fd_warm_start" => self.fd_warm_start = flag(key, value)?,
             "search.refinement" => {
                 self.refinement = value.parse().map_err(|source| SetError::Name {
                     key: key.into(),

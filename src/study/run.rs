@@ -101,6 +101,7 @@ impl PointPlan {
             spec.model,
         )
         .with_derivatives(spec.search.derivatives)
+        .with_fd_warm_start(spec.search.fd_warm_start)
     }
 
     /// The problem of the final refinement, at the final resolution; its
