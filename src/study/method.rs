@@ -1,11 +1,13 @@
 //! How the multi-start search reaches its minima (docs/performance.md): the
 //! derivatives of the flight problem and of its refinement, the QP
-//! solver of the SQP subproblems, and whether a start stops early once it
-//! has entered the basin of a minimum its chunk already found. Every choice
+//! solver of the SQP subproblems, whether a start stops early once it
+//! has entered the basin of a minimum its chunk already found, and whether
+//! finite-difference neighbours start their momentum iteration from their
+//! base point's. Every choice
 //! keeps the thesis's mesh as the set of starts and the same minima; the
 //! previous methods stay reachable (`--set search.derivatives=finite-difference`,
 //! `search.qp=clarabel`, `search.early_stop=false`, `search.refinement=central`,
-//! `search.polish=false`, `search.warm_starts=final`)
+//! `search.polish=false`, `search.warm_starts=final`, `search.fd_warm_start=false`)
 //! for side-by-side checks.
 
 use serde::{Deserialize, Serialize};
@@ -132,6 +134,13 @@ pub struct SearchMethod {
     /// [`WarmStarts::Final`].
     #[serde(default = "WarmStarts::previous")]
     pub warm_starts: WarmStarts,
+    /// Start the momentum iteration of each finite-difference perturbed
+    /// point from where its base point's ended
+    /// ([`crate::model::momentum::solve_near`]) instead of from the
+    /// balance guess; a stored spec without it started every evaluation
+    /// from the balance guess.
+    #[serde(default)]
+    pub fd_warm_start: bool,
 }
 
 impl Default for SearchMethod {
@@ -159,6 +168,7 @@ impl Default for SearchMethod {
             refinement: Refinement::Central,
             polish: false,
             warm_starts: WarmStarts::Screened,
+            fd_warm_start: true,
         }
     }
 }
@@ -174,11 +184,12 @@ impl SearchMethod {
             refinement: Refinement::previous(),
             polish: false,
             warm_starts: WarmStarts::previous(),
+            fd_warm_start: false,
         }
     }
 
     /// The `--set` keys, with their value syntax.
-    pub fn keys() -> [(&'static str, String); 6] {
+    pub fn keys() -> [(&'static str, String); 7] {
         let names = |all: &[&str]| all.join(" | ");
         [
             (
@@ -196,6 +207,7 @@ impl SearchMethod {
                 "search.warm_starts",
                 names(&WarmStarts::ALL.map(|w| w.name())),
             ),
+            ("search.fd_warm_start", "true | false".into()),
         ]
     }
 
@@ -216,6 +228,7 @@ impl SearchMethod {
             }
             "search.early_stop" => self.early_stop = parse_bool(key, value)?,
             "search.polish" => self.polish = parse_bool(key, value)?,
+            "search.fd_warm_start" => self.fd_warm_start = parse_bool(key, value)?,
             "search.refinement" => {
                 self.refinement = value.parse().map_err(|source| SetError::Name {
                     key: key.into(),
