@@ -133,7 +133,7 @@ fn inputs(x: &[f64; 7]) -> (Kinematics, FlightCondition) {
 /// The perturbed points of the search's forward differences
 /// (`x + h e_i`, h = 1e-6 of each variable's range) evaluated with the
 /// momentum iteration started from where their base point's ended
-/// (`WingModel::evaluate_from`, the default search's `search.fd_warm_start`)
+/// (`WingModel::evaluate_from`, `search.fd_warm_start=true`)
 /// reach the same fixed point as started from the balance guess (the
 /// previous method) — |Δv| < 1e-10 m/s, the power within 1e-9 relative —
 /// at Table 4 and at random points of the bounds, in fewer passes.

@@ -96,3 +96,57 @@ fn minimum_power_cruise_resembles_thesis_table4() {
         g.power_per_wing_w
     );
 }
+
+/// The refine stage reports its own progress: first every point's
+/// refinement, then every point's warm starts, each count rising by one to
+/// the number of points, while the search's count stays complete.
+#[test]
+fn the_refine_stage_reports_points_refined_then_warm_started() {
+    use std::sync::Mutex;
+    use wingbeat::study::run::{ProgressUpdate, RefineProgress};
+    let mut spec = preset::study::load("cruise-speed-sweep").unwrap();
+    for (k, v) in [
+        ("mesh.points_per_variable", "2"),
+        ("speeds", "8:12:4"),
+        ("resolution.elements", "8"),
+        ("resolution.timesteps", "64"),
+    ] {
+        spec.set(k, v).unwrap();
+    }
+    spec.validate().unwrap();
+    let updates: Mutex<Vec<ProgressUpdate>> = Mutex::default();
+    let record = |u: ProgressUpdate| updates.lock().unwrap().push(u);
+    let cancel = AtomicBool::new(false);
+    let control = RunControl {
+        cancel: &cancel,
+        progress: &record,
+        checkpoints: &NoCheckpoints,
+    };
+    let r = run_study(&spec, &preset::bird::resolve, &control).unwrap();
+    let points = r.points.len();
+    assert_eq!(points, 2);
+    let updates = updates.into_inner().unwrap();
+    let starts = updates.last().unwrap().total;
+    let refine: Vec<RefineProgress> = updates
+        .iter()
+        .filter(|u| u.stage == "refine")
+        .map(|u| {
+            assert_eq!((u.done, u.total), (starts, starts), "{u:?}");
+            u.refine.expect("a refine update carries its progress")
+        })
+        .collect();
+    let expected: Vec<RefineProgress> = (0..=2 * points)
+        .map(|n| RefineProgress {
+            refined: n.min(points),
+            warm_started: n.saturating_sub(points),
+            points,
+        })
+        .collect();
+    assert_eq!(refine, expected);
+    assert_eq!(refine.last().unwrap().fraction(), 1.0);
+    assert!(updates
+        .iter()
+        .filter(|u| u.stage != "refine")
+        .all(|u| u.refine.is_none()));
+    assert_eq!(updates.last().unwrap().stage, "done");
+}

@@ -53,17 +53,30 @@ impl ProgressDisplay {
             .best_cost
             .map(|b| format!("best {b:.3}"))
             .unwrap_or_else(|| "no solution yet".into());
+        // The refine stage's own progress, after the search's.
+        let refine = u.refine.map(|r| {
+            (
+                format!(
+                    "{}/{} points refined, {}/{} warm-started",
+                    r.refined, r.points, r.warm_started, r.points
+                ),
+                r.fraction(),
+            )
+        });
         if let Some(bar) = &self.bar {
             bar.set_length(u.total as u64);
             bar.set_position(u.done as u64);
-            bar.set_message(format!("{} · {best}", u.stage));
+            match &refine {
+                Some((text, _)) => bar.set_message(format!("{} · {text}", u.stage)),
+                None => bar.set_message(format!("{} · {best}", u.stage)),
+            }
             return;
         }
         let mut s = self.plain.lock().expect("progress lock");
-        let fraction = if u.total > 0 {
-            u.done as f64 / u.total as f64
-        } else {
-            0.0
+        let fraction = match &refine {
+            Some((_, f)) => *f,
+            None if u.total > 0 => u.done as f64 / u.total as f64,
+            None => 0.0,
         };
         let due = s
             .last_line
@@ -71,14 +84,17 @@ impl ProgressDisplay {
             || fraction - s.last_fraction >= 0.05
             || s.last_stage != u.stage;
         if due {
-            note!(
-                "{}: {} {}/{} starts ({:.0} %), {best}",
-                self.name,
-                u.stage,
-                u.done,
-                u.total,
-                100.0 * fraction
-            );
+            match &refine {
+                Some((text, _)) => note!("{}: {} {text}", self.name, u.stage),
+                None => note!(
+                    "{}: {} {}/{} starts ({:.0} %), {best}",
+                    self.name,
+                    u.stage,
+                    u.done,
+                    u.total,
+                    100.0 * fraction
+                ),
+            }
             s.last_line = Some(Instant::now());
             s.last_fraction = fraction;
             s.last_stage = u.stage;

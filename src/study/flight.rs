@@ -239,15 +239,15 @@ impl<'a> FlightProblem<'a> {
             free: variables.free_variables(),
             weight_n: model.bird().weight_n(),
             derivatives: Derivatives::FiniteDifference,
-            fd_warm_start: true,
+            fd_warm_start: false,
         }
     }
 
     /// This problem with the perturbed points of its finite-difference
     /// gradients started from where the base point's momentum iteration
-    /// ended (`true`, the default: [`Problem::evaluate_near`],
+    /// ended (`true`, opt-in: [`Problem::evaluate_near`],
     /// docs/performance.md) or from the balance guess like every other
-    /// evaluation (`false`, the method before).
+    /// evaluation (`false`, the default).
     pub fn with_fd_warm_start(mut self, warm: bool) -> Self {
         self.fd_warm_start = warm;
         self

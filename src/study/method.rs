@@ -137,8 +137,9 @@ pub struct SearchMethod {
     /// Start the momentum iteration of each finite-difference perturbed
     /// point from where its base point's ended
     /// ([`crate::model::momentum::solve_near`]) instead of from the
-    /// balance guess; a stored spec without it started every evaluation
-    /// from the balance guess.
+    /// balance guess. Opt-in (docs/performance.md): at reduced settings it
+    /// loses downstroke-ratio solutions the previous method finds; a stored
+    /// spec without it started every evaluation from the balance guess.
     #[serde(default)]
     pub fd_warm_start: bool,
 }
@@ -168,7 +169,7 @@ impl Default for SearchMethod {
             refinement: Refinement::Central,
             polish: false,
             warm_starts: WarmStarts::Screened,
-            fd_warm_start: true,
+            fd_warm_start: false,
         }
     }
 }

@@ -24,6 +24,7 @@ pub mod headline;
 pub mod method;
 pub mod multistart;
 pub mod parse;
+pub mod progress;
 pub mod refine;
 pub mod replay;
 pub mod results;

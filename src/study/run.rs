@@ -11,6 +11,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
 
 pub use super::error::{BirdError, StudyError};
 use super::flight::FlightProblem;
@@ -58,18 +59,7 @@ impl Checkpoints for NoCheckpoints {
     }
 }
 
-/// A progress report.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ProgressUpdate {
-    /// Mesh starts finished (including ones loaded from checkpoints).
-    pub done: usize,
-    /// Mesh starts in the whole study.
-    pub total: usize,
-    /// Lowest cost of a converged start so far (search resolution).
-    pub best_cost: Option<f64>,
-    /// `search`, `refine` or `done`.
-    pub stage: &'static str,
-}
+pub use super::progress::{ProgressUpdate, RefineProgress};
 
 /// What the runner needs from its caller.
 pub struct RunControl<'a> {
@@ -202,6 +192,7 @@ fn search(
             total,
             best_cost: best,
             stage: "search",
+            refine: None,
         })
     };
     let progress = Progress::new(already, &report);
@@ -272,11 +263,17 @@ pub fn run_study_in(
     let units = plan_units(&plans, scope);
     let per_point = search(&plans, &units, &settings, control)?;
     let total: usize = per_point.iter().map(Vec::len).sum();
-    report_stage(control, total, None, "refine");
     let refiner = Refiner {
         settings: &settings,
         control,
+        starts: total,
+        progress: Mutex::new(RefineProgress {
+            refined: 0,
+            warm_started: 0,
+            points: plans.len(),
+        }),
     };
+    refiner.report(|_| {});
     let refined = refine_distinct(&plans, &per_point, &refiner)?;
     let warm = super::warm::warm_starts(&plans, &refined, &refiner)?;
     let points: Vec<PointResult> = plans
@@ -302,6 +299,7 @@ fn report_stage(control: &RunControl, total: usize, best_cost: Option<f64>, stag
         total,
         best_cost,
         stage,
+        refine: None,
     });
 }
 
@@ -310,9 +308,37 @@ fn report_stage(control: &RunControl, total: usize, best_cost: Option<f64>, stag
 pub(super) struct Refiner<'a> {
     settings: &'a SearchSettings,
     control: &'a RunControl<'a>,
+    /// The study's mesh starts (the progress reports' `total`).
+    starts: usize,
+    /// The stage's progress; locked while it is reported, so the reports
+    /// come in order.
+    progress: Mutex<RefineProgress>,
 }
 
 impl Refiner<'_> {
+    /// Reports the `refine` stage's progress after `step`.
+    fn report(&self, step: impl FnOnce(&mut RefineProgress)) {
+        let mut progress = self.progress.lock().unwrap_or_else(|p| p.into_inner());
+        step(&mut progress);
+        (self.control.progress)(ProgressUpdate {
+            done: self.starts,
+            total: self.starts,
+            best_cost: None,
+            stage: "refine",
+            refine: Some(*progress),
+        });
+    }
+
+    /// Counts one more point refined, and reports.
+    fn point_refined(&self) {
+        self.report(|p| p.refined += 1);
+    }
+
+    /// Counts one more point's warm starts finished, and reports.
+    pub(super) fn point_warm_started(&self) {
+        self.report(|p| p.warm_started += 1);
+    }
+
     /// Distinct end points are farther apart than this (scaled, every variable).
     pub(super) fn dedupe_tolerance(&self) -> f64 {
         self.settings.dedupe_tolerance
@@ -403,7 +429,9 @@ fn refine_distinct(
                 refiner.settings.dedupe_tolerance,
             );
             let starts = candidates.iter().map(|o| (o.start, o.x.clone())).collect();
-            refiner.refine(plan, refine_key(plan.point.index), starts)
+            refiner
+                .refine(plan, refine_key(plan.point.index), starts)
+                .inspect(|_| refiner.point_refined())
         })
         .collect()
 }

@@ -48,29 +48,40 @@ pub(super) fn warm_starts(
     plans
         .par_iter()
         .map(|plan| {
-            let me = plan.point.index;
-            let starts = seeds(plans, refined, plan, refiner.dedupe_tolerance());
-            if starts.is_empty() {
-                return Ok(Vec::new());
-            }
-            let starts = match plan.point.spec.search.warm_starts {
-                WarmStarts::Final => starts,
-                WarmStarts::Screened => {
-                    let screen = refiner.screen(plan, warm_search_key(me), starts.clone())?;
-                    starts
-                        .into_iter()
-                        .zip(&screen)
-                        .filter(|(_, s)| !ended_qp_failed(s))
-                        .map(|(start, _)| start)
-                        .collect()
-                }
-            };
-            if starts.is_empty() {
-                return Ok(Vec::new());
-            }
-            refiner.refine(plan, warm_key(me), starts)
+            point_warm_starts(plans, refined, plan, refiner)
+                .inspect(|_| refiner.point_warm_started())
         })
         .collect()
+}
+
+/// The warm starts of one point, screened or not (`search.warm_starts`).
+fn point_warm_starts(
+    plans: &[PointPlan],
+    refined: &[Vec<RunOutcome>],
+    plan: &PointPlan,
+    refiner: &Refiner,
+) -> Result<Vec<RunOutcome>, StudyError> {
+    let me = plan.point.index;
+    let starts = seeds(plans, refined, plan, refiner.dedupe_tolerance());
+    if starts.is_empty() {
+        return Ok(Vec::new());
+    }
+    let starts = match plan.point.spec.search.warm_starts {
+        WarmStarts::Final => starts,
+        WarmStarts::Screened => {
+            let screen = refiner.screen(plan, warm_search_key(me), starts.clone())?;
+            starts
+                .into_iter()
+                .zip(&screen)
+                .filter(|(_, s)| !ended_qp_failed(s))
+                .map(|(start, _)| start)
+                .collect()
+        }
+    };
+    if starts.is_empty() {
+        return Ok(Vec::new());
+    }
+    refiner.refine(plan, warm_key(me), starts)
 }
 
 /// The warm starts of `plan`'s point: its donors' converged minima, in
