@@ -213,8 +213,15 @@ const SLOW_REFINEMENT: [&str; 4] = [
 
 #[test]
 fn refinement_stops_within_a_second_of_sigint() {
-    let (run, session) =
+    let (mut run, session) =
         one_thread_run_in("refine", "cruise-speed-sweep", &SLOW_REFINEMENT, "refine");
+    // progress.json counts the stage's own steps: 3 speeds, each refined
+    // and then warm-started.
+    run.wait_for(&session, "the refine stage's own progress", |p| {
+        p.stage_progress
+            .as_ref()
+            .is_some_and(|s| s.total == 6 && s.detail.ends_with("/3 warm-started"))
+    });
     std::thread::sleep(Duration::from_millis(300)); // well inside a refinement
     assert_cancelled_resumable(&session, run.signal(libc::SIGINT));
 }

@@ -156,6 +156,26 @@ fn jobs_tab() {
 }
 
 #[test]
+fn jobs_tab_shows_the_refine_stage_by_its_points() {
+    let home = Home::empty();
+    home.refining();
+    let app = at_tab(&home, Tab::Jobs);
+    let text = render(&app, 120, 40, &home);
+    // The gauge and the progress column count the stage's points (12 of
+    // 90 steps: 13 %), not the finished starts (100 %); no ETA in a stage
+    // whose steps differ tenfold in cost.
+    assert!(
+        text.contains("refine · 12/45 points refined, 0/45 warm-started · 13%"),
+        "{text}"
+    );
+    assert!(text.contains(" 13%") && !text.contains("100%"), "{text}");
+    assert!(
+        text.contains("4096/4096"),
+        "the starts column stays: {text}"
+    );
+}
+
+#[test]
 fn sessions_tab() {
     let home = Home::with_fixtures();
     let mut app = at_tab(&home, Tab::Sessions);

@@ -54,15 +54,7 @@ impl ProgressDisplay {
             .map(|b| format!("best {b:.3}"))
             .unwrap_or_else(|| "no solution yet".into());
         // The refine stage's own progress, after the search's.
-        let refine = u.refine.map(|r| {
-            (
-                format!(
-                    "{}/{} points refined, {}/{} warm-started",
-                    r.refined, r.points, r.warm_started, r.points
-                ),
-                r.fraction(),
-            )
-        });
+        let refine = u.refine.map(|r| (r.to_string(), r.fraction()));
         if let Some(bar) = &self.bar {
             bar.set_length(u.total as u64);
             bar.set_position(u.done as u64);

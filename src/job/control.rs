@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{JobError, Result};
 use crate::preset::provenance::Inputs;
-use crate::session::{Session, PROGRAM_VERSION};
+use crate::session::{Session, StageProgress, PROGRAM_VERSION};
 use crate::study::run::{CheckpointError, Checkpoints, ProgressUpdate, RunControl, UnitRecord};
 
 /// How often a running job refreshes its heartbeat in `progress.json`
@@ -179,6 +179,13 @@ pub fn with_run_control<R: Send>(
         }
         if u.stage != "search" {
             let _ = writer.set_stage(u.stage);
+        }
+        if let Some(r) = u.refine {
+            let _ = writer.set_stage_progress(StageProgress {
+                done: r.steps_done() as u64,
+                total: r.steps() as u64,
+                detail: r.to_string(),
+            });
         }
         observer.search_progress(&u);
     };

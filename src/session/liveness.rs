@@ -224,6 +224,7 @@ mod tests {
             updated: format_rfc3339(at),
             heartbeat_unix_ms: unix_ms(at),
             pid,
+            stage_progress: None,
         })
     }
 

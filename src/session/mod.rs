@@ -99,7 +99,8 @@ pub use names::{
     CHECKPOINTS_DIR, LOCK_FILE, MANIFEST_FILE, PROGRESS_FILE, SESSIONS_DIR, WORKER_LOG_FILE,
 };
 pub use progress::{
-    Heartbeat, Progress, ProgressWriter, DEFAULT_MIN_INTERVAL, PROGRESS_SCHEMA_VERSION,
+    Heartbeat, Progress, ProgressWriter, StageProgress, DEFAULT_MIN_INTERVAL,
+    PROGRESS_SCHEMA_VERSION,
 };
 pub use store::{fresh_session_id, NewSession, Session, WorkerLock};
 pub use time::{format_rfc3339, now_rfc3339, parse_rfc3339};

@@ -49,6 +49,34 @@ pub struct Progress {
     pub heartbeat_unix_ms: u64,
     /// Process id of the writer.
     pub pid: u32,
+    /// How far the current stage has come, for a stage that counts
+    /// something other than the job's units (an optimisation's `refine`
+    /// stage: its points); absent in the others and in files written
+    /// before it existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stage_progress: Option<StageProgress>,
+}
+
+/// The current stage's own progress ([`Progress::stage_progress`]).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct StageProgress {
+    /// Steps of this stage finished.
+    pub done: u64,
+    /// Steps in the whole stage.
+    pub total: u64,
+    /// What the steps are, for a person (e.g. `12/45 points refined,
+    /// 0/45 warm-started`).
+    pub detail: String,
+}
+
+impl StageProgress {
+    /// Fraction done in `[0, 1]` (1 for a stage without steps).
+    pub fn fraction(&self) -> f64 {
+        if self.total == 0 {
+            return 1.0;
+        }
+        (self.done as f64 / self.total as f64).clamp(0.0, 1.0)
+    }
 }
 
 fn first_version() -> u32 {
@@ -61,10 +89,21 @@ impl Progress {
         read_json_opt(path)
     }
 
-    /// Fraction done in `[0, 1]`, or `None` when the total is unknown.
+    /// Fraction of the job's units done in `[0, 1]`, or `None` when the
+    /// total is unknown.
     pub fn fraction(&self) -> Option<f64> {
         (self.units_total > 0)
             .then(|| (self.units_done as f64 / self.units_total as f64).clamp(0.0, 1.0))
+    }
+
+    /// The fraction to show: the current stage's own
+    /// ([`Progress::stage_progress`]) when it has one, else
+    /// [`fraction`](Self::fraction).
+    pub fn shown_fraction(&self) -> Option<f64> {
+        match &self.stage_progress {
+            Some(s) => Some(s.fraction()),
+            None => self.fraction(),
+        }
     }
 
     /// Time of the heartbeat.
@@ -94,8 +133,15 @@ pub struct ProgressWriter {
     done: AtomicU64,
     total: AtomicU64,
     best_bits: AtomicU64,
-    /// The stage; the lock also serialises writes.
-    stage: Mutex<String>,
+    /// The stage and its own progress; the lock also serialises writes.
+    stage: Mutex<Stage>,
+}
+
+/// The stage a [`ProgressWriter`] writes, and that stage's own progress.
+#[derive(Debug)]
+struct Stage {
+    name: String,
+    progress: Option<StageProgress>,
 }
 
 impl ProgressWriter {
@@ -112,7 +158,10 @@ impl ProgressWriter {
             done: AtomicU64::new(0),
             total: AtomicU64::new(units_total),
             best_bits: AtomicU64::new(NO_OBJECTIVE),
-            stage: Mutex::new(stage.into()),
+            stage: Mutex::new(Stage {
+                name: stage.into(),
+                progress: None,
+            }),
         }
     }
 
@@ -160,11 +209,32 @@ impl ProgressWriter {
         self.tick()
     }
 
-    /// Changes the stage name and writes immediately.
+    /// Changes the stage name: a new name clears the stage's own progress
+    /// ([`set_stage_progress`](Self::set_stage_progress)) and is written
+    /// immediately; the same name again only writes if due.
     pub fn set_stage(&self, stage: impl Into<String>) -> Result<()> {
-        let mut guard = lock(&self.stage);
-        *guard = stage.into();
-        self.write_locked(&guard)
+        let name = stage.into();
+        {
+            let mut guard = lock(&self.stage);
+            if guard.name != name {
+                guard.name = name;
+                guard.progress = None;
+                return self.write_locked(&guard);
+            }
+        }
+        self.tick().map(|_| ())
+    }
+
+    /// Sets the current stage's own progress, then writes: immediately
+    /// the first time in a stage, else if due.
+    pub fn set_stage_progress(&self, progress: StageProgress) -> Result<bool> {
+        {
+            let mut guard = lock(&self.stage);
+            if guard.progress.replace(progress).is_none() {
+                return self.write_locked(&guard).map(|()| true);
+            }
+        }
+        self.tick()
     }
 
     /// Writes if at least the minimum interval has passed since the last
@@ -227,7 +297,7 @@ impl ProgressWriter {
         last == 0 || (self.elapsed_ms() + 1).saturating_sub(last) >= self.min_interval_ms
     }
 
-    fn snapshot_with(&self, stage: &str) -> Progress {
+    fn snapshot_with(&self, stage: &Stage) -> Progress {
         let now = SystemTime::now();
         let bits = self.best_bits.load(Ordering::Relaxed);
         Progress {
@@ -235,14 +305,15 @@ impl ProgressWriter {
             units_done: self.done.load(Ordering::Relaxed),
             units_total: self.total.load(Ordering::Relaxed),
             best_objective: (bits != NO_OBJECTIVE).then(|| f64::from_bits(bits)),
-            stage: stage.to_owned(),
+            stage: stage.name.clone(),
             updated: format_rfc3339(now),
             heartbeat_unix_ms: unix_ms(now),
             pid: self.pid,
+            stage_progress: stage.progress.clone(),
         }
     }
 
-    fn write_locked(&self, guard: &MutexGuard<'_, String>) -> Result<()> {
+    fn write_locked(&self, guard: &MutexGuard<'_, Stage>) -> Result<()> {
         let progress = self.snapshot_with(guard);
         let result = write_json_atomic(&self.path, &progress);
         // Record the attempt even on failure, so a full disk is not
@@ -253,7 +324,7 @@ impl ProgressWriter {
     }
 }
 
-fn lock(m: &Mutex<String>) -> MutexGuard<'_, String> {
+fn lock(m: &Mutex<Stage>) -> MutexGuard<'_, Stage> {
     m.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
@@ -317,6 +388,48 @@ mod tests {
         assert!(on_disk.heartbeat_age(SystemTime::now()) < Duration::from_secs(60));
         w.set_stage("refine").unwrap();
         assert_eq!(Progress::read(&p).unwrap().unwrap().stage, "refine");
+    }
+
+    #[test]
+    fn stage_progress_is_written_and_cleared_by_the_next_stage() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join(PROGRESS_FILE);
+        let w = ProgressWriter::new(&p, 4, "search").with_min_interval(Duration::ZERO);
+        w.set_done(4).unwrap();
+        w.set_stage("refine").unwrap();
+        let refine = StageProgress {
+            done: 1,
+            total: 4,
+            detail: "1/2 points refined, 0/2 warm-started".into(),
+        };
+        assert!(w.set_stage_progress(refine.clone()).unwrap());
+        let on_disk = Progress::read(&p).unwrap().unwrap();
+        assert_eq!(on_disk.stage_progress.as_ref(), Some(&refine));
+        assert_eq!(on_disk.fraction(), Some(1.0), "every start is done");
+        assert_eq!(
+            on_disk.shown_fraction(),
+            Some(0.25),
+            "the stage's own share"
+        );
+        w.set_stage("refine").unwrap();
+        assert!(
+            w.snapshot().stage_progress.is_some(),
+            "the same stage keeps it"
+        );
+        w.set_stage("done").unwrap();
+        let on_disk = Progress::read(&p).unwrap().unwrap();
+        assert_eq!(on_disk.stage_progress, None);
+        assert_eq!(on_disk.shown_fraction(), Some(1.0));
+    }
+
+    #[test]
+    fn a_progress_file_without_stage_progress_still_reads() {
+        let old = r#"{"units_done":3,"units_total":8,"best_objective":null,"stage":"search",
+            "updated":"2026-01-01T00:00:00Z","heartbeat_unix_ms":0,"pid":7}"#;
+        let p: Progress = serde_json::from_str(old).unwrap();
+        assert_eq!((p.schema_version, &p.stage_progress), (1, &None));
+        let written = serde_json::to_string(&p).unwrap();
+        assert!(!written.contains("stage_progress"), "{written}");
     }
 
     #[test]

@@ -35,6 +35,27 @@ impl RefineProgress {
         if self.points == 0 {
             return 1.0;
         }
-        (self.refined + self.warm_started) as f64 / (2 * self.points) as f64
+        self.steps_done() as f64 / self.steps() as f64
+    }
+
+    /// The stage's steps: each point is refined, then warm-started.
+    pub fn steps(&self) -> usize {
+        2 * self.points
+    }
+
+    /// Steps finished.
+    pub fn steps_done(&self) -> usize {
+        self.refined + self.warm_started
+    }
+}
+
+impl std::fmt::Display for RefineProgress {
+    /// `12/45 points refined, 0/45 warm-started`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}/{} points refined, {}/{} warm-started",
+            self.refined, self.points, self.warm_started, self.points
+        )
     }
 }

@@ -400,6 +400,27 @@ impl Home {
         }
     }
 
+    /// [`running`](Self::running)'s job in its refine stage: every start
+    /// done, 12 of 45 points refined.
+    pub fn refining(&self) {
+        self.running();
+        let at = "2026-03-01T11:59:58Z";
+        self.write(
+            RUNNING,
+            "progress",
+            &json!({
+                "units_done": 4096, "units_total": 4096, "best_objective": 20.5,
+                "stage": "refine", "updated": at,
+                "heartbeat_unix_ms": unix_ms(parse_rfc3339(at).unwrap()),
+                "pid": std::process::id(),
+                "stage_progress": {
+                    "done": 12, "total": 90,
+                    "detail": "12/45 points refined, 0/45 warm-started"
+                }
+            }),
+        );
+    }
+
     /// A job whose worker is gone: recorded running, shown interrupted.
     pub fn interrupted(&self) {
         let id = INTERRUPTED;

@@ -36,7 +36,7 @@ impl JobRow {
             .summary
             .progress
             .as_ref()
-            .and_then(|p| p.fraction())
+            .and_then(|p| p.shown_fraction())
     }
 }
 
@@ -71,7 +71,11 @@ pub fn job_row(row: &SessionRow, now: SystemTime, baseline: Option<Baseline>) ->
         end.and_then(|e| fmt::since(start, e))
     };
     let eta = match (&row.summary.progress, elapsed) {
-        (Some(p), Some(el)) if status == Status::Running && p.units_done > 0 => {
+        // No estimate in a stage with its own steps (refine): its steps
+        // differ in cost by an order of magnitude.
+        (Some(p), Some(el))
+            if status == Status::Running && p.units_done > 0 && p.stage_progress.is_none() =>
+        {
             let left = p.units_total.saturating_sub(p.units_done) as f64;
             let observed = baseline.and_then(|(t0, d0)| {
                 let dt = now.duration_since(t0).ok()?.as_secs_f64();
@@ -385,6 +389,7 @@ mod tests {
                     updated: "2026-01-01T00:01:40Z".into(),
                     heartbeat_unix_ms: 0,
                     pid: 1,
+                    stage_progress: None,
                 }),
                 progress_error: None,
                 path: "/nonexistent".into(),
