@@ -12,6 +12,7 @@ use wingbeat::model::Variable;
 use wingbeat::preset;
 use wingbeat::study::results::{PointResult, Solution, StudyResults};
 use wingbeat::study::run::{run_study, NoCheckpoints, RunControl};
+use wingbeat::study::spec::StudySpec;
 
 /// Reduced settings: 2 mesh points per variable, a coarse final resolution.
 const SMALL: &[&str] = &[
@@ -66,6 +67,11 @@ fn run(study: &str, sets: &[&str], method: &[&str], threads: usize) -> StudyResu
     let (mut spec, _) =
         preset::study::build(study, None, &all).unwrap_or_else(|e| panic!("{study}: {e}"));
     spec.parts.clear();
+    run_spec(&spec, threads)
+}
+
+/// Runs `spec` on `threads` workers.
+fn run_spec(spec: &StudySpec, threads: usize) -> StudyResults {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads);
     let never = AtomicBool::new(false);
     pool.build()
@@ -76,9 +82,9 @@ fn run(study: &str, sets: &[&str], method: &[&str], threads: usize) -> StudyResu
                 cancel: &never,
                 checkpoints: &NoCheckpoints,
             };
-            run_study(&spec, &preset::bird::resolve, &control)
+            run_study(spec, &preset::bird::resolve, &control)
         })
-        .unwrap_or_else(|e| panic!("{study}: {e}"))
+        .unwrap_or_else(|e| panic!("{}: {e}", spec.name))
 }
 
 fn relative(a: f64, b: f64) -> f64 {
@@ -242,4 +248,38 @@ fn exact_search_left_the_downstroke_ratio_kink_minimum_without_a_solution() {
     assert_eq!(exact.points.len(), 1);
     let wrong = disagreements("downstroke-ratio", &exact.points[0], &finite.points[0]);
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// Regression: early stopping within 0.01 (scaled) of a found minimum
+/// lost one of the four families of climb's "climb to 90°, speed free"
+/// point at −60° (2 mesh points per variable, the final resolution at its
+/// default): the starts bound for the fourth family (E = 0.86, γ = −2.3°)
+/// pass within 0.01 of the third (E = 0.79, γ on its bound) on their way
+/// and were counted as joining it. Within 0.003 they run on
+/// (`study::basin::BASIN_RADIUS`, docs/performance.md).
+#[test]
+fn early_stop_counted_the_starts_of_a_climb_family_as_joining_its_neighbour() {
+    let climb_to_90_at_minus_60 = |method: &[&str]| {
+        let sets: Vec<String> = ["mesh.points_per_variable=2"]
+            .iter()
+            .chain(method)
+            .map(|s| s.to_string())
+            .collect();
+        let (mut spec, _) = preset::study::build("climb", None, &sets).unwrap();
+        spec.parts.retain(|p| p.name == "climb to 90°, speed free");
+        spec.parts[0].sets.push("axes.descent_deg=-60".into());
+        run_spec(&spec, 2)
+    };
+    let costs = |r: &StudyResults| {
+        assert_eq!(r.points.len(), 1);
+        r.points[0]
+            .families
+            .iter()
+            .map(|f| f.cost)
+            .collect::<Vec<_>>()
+    };
+    let every = costs(&climb_to_90_at_minus_60(&["search.early_stop=false"]));
+    let early = costs(&climb_to_90_at_minus_60(&[]));
+    assert_eq!(every.len(), 4, "the test no longer tests it: {every:?}");
+    assert_eq!(early.len(), 4, "{early:?} vs {every:?}");
 }

@@ -18,10 +18,18 @@
 
 use super::multistart::{max_distance, RunOutcome};
 
-/// Radius of a found minimum's basin, in scaled units: half the family
-/// radius (`families::FAMILY_TOLERANCE` = 0.02), so a start judged to join
-/// x* is well inside x*'s family.
-pub const BASIN_RADIUS: f64 = 0.01;
+/// Radius of a found minimum's basin, in scaled units: well inside the
+/// family radius (`families::FAMILY_TOLERANCE` = 0.02), so a start judged
+/// to join x* is in x*'s family. It was 0.01 (half the family radius)
+/// until a start was seen to pass that close to one minimum and run on
+/// to another: climb's "climb to 90°" point at −60° lost its fourth
+/// family (E = 0.86, γ = −2.3°, 0.066 from the third in E) at 2 mesh
+/// points per variable (tests/search_methods.rs). At 0.003 the
+/// reduced-settings climb keeps every family, and min-power-cruise,
+/// cruise-speed-sweep and climb at defaults give the same results, for
+/// 5 % (min-power-cruise) and 4 % (the sweep) more search evaluations
+/// than at 0.01 (docs/performance.md, "Early stopping").
+pub const BASIN_RADIUS: f64 = 0.003;
 
 /// Distance from a bound (scaled units) within which a variable counts as on it.
 const ON_BOUND: f64 = 1e-9;
