@@ -222,6 +222,15 @@ fn refinement_stops_within_a_second_of_sigint() {
             .as_ref()
             .is_some_and(|s| s.total == 6 && s.detail.ends_with("/3 warm-started"))
     });
+    let shown = wingbeat(
+        session.parent().unwrap(),
+        &["show", session.to_str().unwrap()],
+    );
+    let shown = String::from_utf8_lossy(&shown.stdout);
+    assert!(
+        shown.contains("stage refine (") && shown.contains("/3 points refined"),
+        "`wingbeat show` names the refine stage's points: {shown}"
+    );
     std::thread::sleep(Duration::from_millis(300)); // well inside a refinement
     assert_cancelled_resumable(&session, run.signal(libc::SIGINT));
 }

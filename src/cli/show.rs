@@ -135,11 +135,16 @@ fn about(
     ));
     if let Some(p) = progress {
         let best = p.best_objective.map(|b| format!("{b:.3}"));
+        let stage_detail = p
+            .stage_progress
+            .as_ref()
+            .map(|s| format!(" ({})", s.detail));
         lines.push(format!(
-            "progress {}/{} starts, stage {}, best {}",
+            "progress {}/{} starts, stage {}{}, best {}",
             p.units_done,
             p.units_total,
             p.stage,
+            stage_detail.unwrap_or_default(),
             best.unwrap_or_else(|| "—".into())
         ));
     }
