@@ -103,6 +103,7 @@ fn minimum_power_cruise_resembles_thesis_table4() {
 #[test]
 fn the_refine_stage_reports_points_refined_then_warm_started() {
     use std::sync::Mutex;
+    use wingbeat::session::StageProgress;
     use wingbeat::study::run::{ProgressUpdate, RefineProgress};
     let mut spec = preset::study::load("cruise-speed-sweep").unwrap();
     for (k, v) in [
@@ -143,7 +144,7 @@ fn the_refine_stage_reports_points_refined_then_warm_started() {
         })
         .collect();
     assert_eq!(refine, expected);
-    assert_eq!(refine.last().unwrap().fraction(), 1.0);
+    assert_eq!(StageProgress::from(*refine.last().unwrap()).fraction(), 1.0);
     assert!(updates
         .iter()
         .filter(|u| u.stage != "refine")

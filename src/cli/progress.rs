@@ -6,6 +6,7 @@ use std::io::IsTerminal;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
+use crate::session::StageProgress;
 use crate::study::run::ProgressUpdate;
 
 /// Shows [`ProgressUpdate`]s on stderr.
@@ -54,7 +55,11 @@ impl ProgressDisplay {
             .map(|b| format!("best {b:.3}"))
             .unwrap_or_else(|| "no solution yet".into());
         // The refine stage's own progress, after the search's.
-        let refine = u.refine.map(|r| (r.to_string(), r.fraction()));
+        let refine = u.refine.map(|r| {
+            let stage = StageProgress::from(r);
+            let fraction = stage.fraction();
+            (stage.detail, fraction)
+        });
         if let Some(bar) = &self.bar {
             bar.set_length(u.total as u64);
             bar.set_position(u.done as u64);

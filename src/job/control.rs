@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{JobError, Result};
 use crate::preset::provenance::Inputs;
-use crate::session::{Session, StageProgress, PROGRAM_VERSION};
+use crate::session::{Session, PROGRAM_VERSION};
 use crate::study::run::{CheckpointError, Checkpoints, ProgressUpdate, RunControl, UnitRecord};
 
 /// How often a running job refreshes its heartbeat in `progress.json`
@@ -181,11 +181,7 @@ pub fn with_run_control<R: Send>(
             let _ = writer.set_stage(u.stage);
         }
         if let Some(r) = u.refine {
-            let _ = writer.set_stage_progress(StageProgress {
-                done: r.steps_done() as u64,
-                total: r.steps() as u64,
-                detail: r.to_string(),
-            });
+            let _ = writer.set_stage_progress(r.into());
         }
         observer.search_progress(&u);
     };

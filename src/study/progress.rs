@@ -1,6 +1,8 @@
 //! What a study run reports while it works (`RunControl::progress` of
 //! `study::run`): the search's starts, then the refine stage's points.
 
+use crate::session::StageProgress;
+
 /// A progress report.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ProgressUpdate {
@@ -28,24 +30,15 @@ pub struct RefineProgress {
     pub points: usize,
 }
 
-impl RefineProgress {
-    /// The stage's finished share, 0–1 (refinement and warm starts count
-    /// one half each).
-    pub fn fraction(&self) -> f64 {
-        if self.points == 0 {
-            return 1.0;
+impl From<RefineProgress> for StageProgress {
+    /// The stage's steps: each point is refined, then warm-started, so
+    /// refinement and warm starts count one half each.
+    fn from(r: RefineProgress) -> StageProgress {
+        StageProgress {
+            done: (r.refined + r.warm_started) as u64,
+            total: 2 * r.points as u64,
+            detail: r.to_string(),
         }
-        self.steps_done() as f64 / self.steps() as f64
-    }
-
-    /// The stage's steps: each point is refined, then warm-started.
-    pub fn steps(&self) -> usize {
-        2 * self.points
-    }
-
-    /// Steps finished.
-    pub fn steps_done(&self) -> usize {
-        self.refined + self.warm_started
     }
 }
 
