@@ -600,6 +600,21 @@ fn every_command_gives_the_same_exit_code_for_the_same_error() {
             2,
             &["--only", "twist"],
         ),
+        (
+            vec!["bench", "optimise", "--set", "search.qp=simplex"],
+            2,
+            &["search.qp", "simplex", "active-set or clarabel"],
+        ),
+        (
+            vec!["bench", "optimise", "--set", "mesh.points_per_variable=2"],
+            2,
+            &["mesh.points_per_variable", "search.early_stop"],
+        ),
+        (
+            vec!["bench", "eval", "--set", "search.qp=clarabel"],
+            2,
+            &["search.qp=clarabel", "bench optimise"],
+        ),
         (vec!["presets", "--kind", "fish"], 2, &["--kind", "fish"]),
         (vec!["completions", "tcsh"], 2, &["tcsh"]),
         (vec!["sessions", "--bogus"], 2, &["--bogus"]),

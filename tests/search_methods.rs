@@ -1,11 +1,14 @@
-//! The default search (the active-set QP and early stopping, with finite
-//! differences) finds the same minima as the methods before it
+//! The fast search methods, opt-in (the active-set QP and early stopping,
+//! with finite differences: [`FAST`]), find the same minima as the methods
+//! before them, the defaults but for the warm starts
 //! (`search.derivatives=finite-difference`, `search.qp=clarabel`,
 //! `search.early_stop=false`, `search.refinement=central`, `search.warm_starts=final`,
 //! `search.fd_warm_start=false`)
 //! on the chapter-5 studies at reduced settings,
-//! and its results are bit-identical for any number of threads
-//! (docs/performance.md).
+//! and their results are bit-identical for any number of threads
+//! (docs/performance.md). They are not the defaults because at defaults
+//! they lose species-validation families (docs/performance.md, "Reduced
+//! settings").
 
 use std::sync::atomic::AtomicBool;
 use wingbeat::model::Variable;
@@ -30,6 +33,9 @@ const PREVIOUS: &[&str] = &[
     "search.warm_starts=final",
     "search.fd_warm_start=false",
 ];
+
+/// The fast search: the active-set QP and early stopping (opt-in).
+const FAST: &[&str] = &["search.qp=active-set", "search.early_stop=true"];
 
 /// One study of each chapter-5 kind, one part each (parts dropped), a few points.
 const STUDIES: &[(&str, &[&str])] = &[
@@ -152,7 +158,7 @@ fn disagreements(study: &str, fast: &PointResult, previous: &PointResult) -> Vec
 fn the_fast_search_finds_the_same_families_and_minima_as_the_previous_methods() {
     let mut wrong = Vec::new();
     for (study, sets) in STUDIES {
-        let fast = run(study, sets, &[], 2);
+        let fast = run(study, sets, FAST, 2);
         let previous = run(study, sets, PREVIOUS, 2);
         assert_eq!(fast.points.len(), previous.points.len());
         for (f, p) in fast.points.iter().zip(&previous.points) {
@@ -163,15 +169,17 @@ fn the_fast_search_finds_the_same_families_and_minima_as_the_previous_methods() 
 }
 
 #[test]
-fn the_fast_search_is_bit_identical_for_one_and_two_threads() {
+fn the_default_and_the_fast_search_are_bit_identical_for_one_and_two_threads() {
     for (study, sets) in &STUDIES[..2] {
-        let one = run(study, sets, &[], 1);
-        let two = run(study, sets, &[], 2);
-        assert_eq!(
-            serde_json::to_value(&one.points).unwrap(),
-            serde_json::to_value(&two.points).unwrap(),
-            "{study}"
-        );
+        for method in [&[][..], FAST] {
+            let one = run(study, sets, method, 1);
+            let two = run(study, sets, method, 2);
+            assert_eq!(
+                serde_json::to_value(&one.points).unwrap(),
+                serde_json::to_value(&two.points).unwrap(),
+                "{study} {method:?}"
+            );
+        }
     }
 }
 
@@ -250,7 +258,7 @@ fn exact_search_left_the_downstroke_ratio_kink_minimum_without_a_solution() {
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
-/// Regression: early stopping within 0.01 (scaled) of a found minimum
+/// Regression: early stopping (`search.early_stop=true`) within 0.01 (scaled) of a found minimum
 /// lost one of the four families of climb's "climb to 90°, speed free"
 /// point at −60° (2 mesh points per variable, the final resolution at its
 /// default): the starts bound for the fourth family (E = 0.86, γ = −2.3°)
@@ -279,7 +287,7 @@ fn early_stop_counted_the_starts_of_a_climb_family_as_joining_its_neighbour() {
             .collect::<Vec<_>>()
     };
     let every = costs(&climb_to_90_at_minus_60(&["search.early_stop=false"]));
-    let early = costs(&climb_to_90_at_minus_60(&[]));
+    let early = costs(&climb_to_90_at_minus_60(&["search.early_stop=true"]));
     assert_eq!(every.len(), 4, "the test no longer tests it: {every:?}");
     assert_eq!(early.len(), 4, "{early:?} vs {every:?}");
 }

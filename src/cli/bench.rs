@@ -51,6 +51,11 @@ pub struct BenchArgs {
     /// Studies: only this study (repeatable; default every optimisation study).
     #[arg(long, value_name = "STUDY")]
     pub only: Vec<String>,
+    /// Optimise and studies: a search method for the measured run, e.g.
+    /// `--set search.qp=active-set --set search.early_stop=true` (repeatable;
+    /// `--compare` still runs the previous methods).
+    #[arg(long = "set", value_name = "search.KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// Run `wingbeat bench`.
@@ -61,12 +66,21 @@ pub fn run(args: &BenchArgs) -> CliResult {
             args.seconds
         )));
     }
+    let search =
+        SearchMethod::from_sets(&args.set).map_err(|e| CliError::BadInput(e.to_string()))?;
+    let takes_methods = matches!(args.target, BenchTarget::Optimise | BenchTarget::Studies);
+    if !args.set.is_empty() && !takes_methods {
+        return Err(CliError::BadInput(format!(
+            "--set {}: only `bench optimise` and `bench studies` take search methods",
+            args.set[0]
+        )));
+    }
     match args.target {
         BenchTarget::Eval => bench_eval(args),
-        BenchTarget::Optimise => bench_optimise(args),
+        BenchTarget::Optimise => bench_optimise(args, search),
         BenchTarget::Wake => bench_wake(args),
         BenchTarget::Sweep => bench_sweep(args),
-        BenchTarget::Studies => studies::bench_studies(args),
+        BenchTarget::Studies => studies::bench_studies(args, search),
     }
 }
 
@@ -120,18 +134,16 @@ fn bench_eval(args: &BenchArgs) -> CliResult {
     }
 }
 
-/// `min-power-cruise` at its defaults with `search` (the study's own
-/// methods if `None`): its results and wall time.
+/// `min-power-cruise` at its defaults with `search`: its results and wall
+/// time.
 fn optimise_once(
-    search: Option<SearchMethod>,
+    search: SearchMethod,
     label: &str,
 ) -> CliResult<(crate::study::results::StudyResults, f64)> {
     use crate::study::run::{run_study, NoCheckpoints, RunControl};
     use std::sync::atomic::AtomicBool;
     let mut spec = crate::preset::study::load("min-power-cruise")?;
-    if let Some(method) = search {
-        spec.search = method;
-    }
+    spec.search = search;
     let resolve = crate::preset::bird::resolve;
     let cancel = AtomicBool::new(false);
     let display = super::progress::ProgressDisplay::new(label);
@@ -149,11 +161,11 @@ fn optimise_once(
     Ok((results, wall))
 }
 
-fn bench_optimise(args: &BenchArgs) -> CliResult {
-    let (results, wall) = optimise_once(None, "bench optimise")?;
+fn bench_optimise(args: &BenchArgs, search: SearchMethod) -> CliResult {
+    let (results, wall) = optimise_once(search, "bench optimise")?;
     let previous = if args.compare {
         Some(optimise_once(
-            Some(SearchMethod::previous()),
+            SearchMethod::previous(),
             "bench optimise (previous methods)",
         )?)
     } else {
@@ -189,6 +201,7 @@ fn bench_optimise(args: &BenchArgs) -> CliResult {
             "search_gradients": p.starts.gradients,
             "previous": previous_json,
             "speedup": previous.as_ref().map(|(_, w)| w / wall),
+            "search": search,
             "workload": "min-power-cruise at defaults (4096 starts, search 8 × 64, solutions 32 × 400)",
         }))
     } else {

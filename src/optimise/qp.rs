@@ -88,11 +88,14 @@ pub(crate) struct QpInput<'a> {
 pub enum QpMethod {
     /// The dense dual active-set method (`qp/active_set.rs`), falling back
     /// to Clarabel if it fails: exact, and ≈ 100× cheaper on these sizes.
-    /// The flight problem's default (`search.qp`, docs/performance.md).
+    /// Opt-in for the flight problem (`search.qp=active-set`,
+    /// docs/performance.md).
     ActiveSet,
-    /// Clarabel's interior-point method: the general solver's default (the
-    /// active set changes how two of `tests/robustness.rs`'s pathological
-    /// problems end, a noisy objective and an equality scaled by 1e100).
+    /// Clarabel's interior-point method: the default of the general solver
+    /// (the active set changes how two of `tests/robustness.rs`'s
+    /// pathological problems end, a noisy objective and an equality scaled
+    /// by 1e100) and of the flight problem (with the active set one
+    /// species-validation family is lost).
     #[default]
     Clarabel,
 }

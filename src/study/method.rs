@@ -3,12 +3,13 @@
 //! solver of the SQP subproblems, whether a start stops early once it
 //! has entered the basin of a minimum its chunk already found, and whether
 //! finite-difference neighbours start their momentum iteration from their
-//! base point's. Every choice
-//! keeps the thesis's mesh as the set of starts and the same minima; the
-//! previous methods stay reachable (`--set search.derivatives=finite-difference`,
-//! `search.qp=clarabel`, `search.early_stop=false`, `search.refinement=central`,
-//! `search.polish=false`, `search.warm_starts=final`, `search.fd_warm_start=false`)
-//! for side-by-side checks.
+//! base point's. Every choice keeps the thesis's mesh as the set of starts.
+//! The defaults are the methods before issue 16 except the screened warm
+//! starts, the one faster method that finds the same families and minima
+//! at defaults everywhere it was checked; the faster methods are opt-in
+//! (`--set search.qp=active-set`, `search.early_stop=true`,
+//! `search.derivatives=exact`, `search.fd_warm_start=true`, ...), and
+//! [`SearchMethod::previous`] stays reachable for side-by-side checks.
 
 use serde::{Deserialize, Serialize};
 
@@ -145,27 +146,34 @@ pub struct SearchMethod {
 }
 
 impl Default for SearchMethod {
-    /// Finite differences, the active-set QP, early stopping, central
-    /// differences in the refinement (docs/performance.md).
+    /// Finite differences, Clarabel, every start run to its end, central
+    /// differences in the refinement, screened warm starts
+    /// (docs/performance.md). Issue 16's rule is that a faster method which
+    /// finds fewer families anywhere is not the default; every opt-in
+    /// method below breaks it somewhere at defaults:
     ///
-    /// Exact derivatives in the search are not the default: at defaults they
-    /// find the same families and minima on min-power-cruise and
-    /// cruise-speed-sweep, but on climb's "±15° over speed" part at 8 m/s
-    /// and 15° descent a global minimum 1.2e-5 higher, 1.8e-3 (scaled)
-    /// away, outside issue 16's rule. The refinement by exact gradients then
-    /// central differences is not the default: it loses the solution of
-    /// extension-constrained's "E = 1" point at 20 m/s (`tests/studies.rs`)
-    /// and a family of acceleration at 4 m/s, −0.5 g ("The refinement").
-    /// Polishing is not the default: it makes exact derivatives and finite
-    /// differences agree to 4e-7 on the sweep and at that climb point, but
-    /// moves today's powers up by up to 1.8e-5, since today's refinements
-    /// end with the lift short within the balance tolerance, and drops one
-    /// of climb's 56 families ("Polishing").
+    /// * the active-set QP (`search.qp=active-set`) and early stopping
+    ///   (`search.early_stop=true`) each lose one of species-validation's
+    ///   53 families (51 with both: the common gull's third, whose five
+    ///   starts end `StepTooSmall` on the far side of a kink under the
+    ///   active set, and the common wood pigeon's third, a start that
+    ///   joins the basin of a neighbour whose refinement slides away;
+    ///   docs/performance.md "Reduced settings"), although they find the same
+    ///   answers on min-power-cruise, cruise-speed-sweep and climb;
+    /// * exact derivatives in the search give a climb global minimum
+    ///   1.2e-5 higher, 1.8e-3 (scaled) away, at 8 m/s and 15° descent;
+    /// * the refinement by exact gradients then central differences loses
+    ///   the solution of extension-constrained's "E = 1" point at 20 m/s
+    ///   (`tests/studies.rs`) and a family of acceleration at 4 m/s, −0.5 g
+    ///   ("The refinement");
+    /// * polishing moves today's powers up by up to 1.8e-5 (today's
+    ///   refinements end with the lift short within the balance tolerance)
+    ///   and drops one of climb's 56 families ("Polishing").
     fn default() -> Self {
         SearchMethod {
             derivatives: Derivatives::FiniteDifference,
-            qp: QpMethod::ActiveSet,
-            early_stop: true,
+            qp: QpMethod::Clarabel,
+            early_stop: false,
             refinement: Refinement::Central,
             polish: false,
             warm_starts: WarmStarts::Screened,
@@ -210,6 +218,33 @@ impl SearchMethod {
             ),
             ("search.fd_warm_start", "true | false".into()),
         ]
+    }
+
+    /// The defaults with each `search.KEY=VALUE` of `sets` applied in
+    /// order (`wingbeat bench --set`); any other key is refused.
+    pub fn from_sets(sets: &[String]) -> Result<Self, SetError> {
+        let valid = || {
+            Self::keys()
+                .map(|(key, values)| format!("{key} ({values})"))
+                .join(", ")
+        };
+        let mut method = SearchMethod::default();
+        for set in sets {
+            let Some((key, value)) = set.split_once('=') else {
+                return Err(SetError::NotKeyValue {
+                    set: set.clone(),
+                    valid: valid(),
+                });
+            };
+            if !method.set(key.trim(), value.trim())? {
+                return Err(SetError::UnknownKey {
+                    key: key.into(),
+                    scope: " for a benchmark".into(),
+                    valid: valid(),
+                });
+            }
+        }
+        Ok(method)
     }
 
     /// Apply `search.NAME=VALUE`; `Ok(false)` if `key` is not a search key.

@@ -50,13 +50,11 @@ struct Row {
     speedup: Option<f64>,
 }
 
-fn measure(name: &str, search: Option<SearchMethod>) -> CliResult<Measured> {
+fn measure(name: &str, search: SearchMethod) -> CliResult<Measured> {
     let sets: Vec<String> = REDUCED.iter().map(|s| s.to_string()).collect();
     let (mut spec, _) = crate::preset::study::build(name, None, &sets)
         .map_err(|e| CliError::Failure(e.to_string()))?;
-    if let Some(method) = search {
-        spec.search = method;
-    }
+    spec.search = search;
     let cancel = std::sync::atomic::AtomicBool::new(false);
     let quiet = |_: ProgressUpdate| {};
     let control = RunControl {
@@ -90,7 +88,7 @@ fn summarise(results: &StudyResults, wall_s: f64) -> Measured {
 }
 
 /// Run `wingbeat bench studies`.
-pub fn bench_studies(args: &BenchArgs) -> CliResult {
+pub fn bench_studies(args: &BenchArgs, search: SearchMethod) -> CliResult {
     let known: Vec<String> = crate::preset::study::list()
         .into_iter()
         .map(|(name, _, _)| name)
@@ -114,9 +112,9 @@ pub fn bench_studies(args: &BenchArgs) -> CliResult {
     }
     let mut rows = Vec::new();
     for name in names {
-        let measured = measure(name, None)?;
+        let measured = measure(name, search)?;
         let previous = if args.compare {
-            Some(measure(name, Some(SearchMethod::previous()))?)
+            Some(measure(name, SearchMethod::previous())?)
         } else {
             None
         };
@@ -136,6 +134,7 @@ pub fn bench_studies(args: &BenchArgs) -> CliResult {
             "benchmark": "studies",
             "settings": REDUCED,
             "threads": threads,
+            "search": search,
             "studies": rows,
         }))
     } else {
