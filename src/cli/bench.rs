@@ -206,7 +206,8 @@ fn bench_optimise(args: &BenchArgs, search: SearchMethod) -> CliResult {
         }))
     } else {
         outln!(
-            "optimise: min-power-cruise in {wall:.1} s on {threads} threads ({} starts, {} converged, {:.1} evaluations per start; {} solutions in {} families)",
+            "optimise: min-power-cruise{} in {wall:.1} s on {threads} threads ({} starts, {} converged, {:.1} evaluations per start; {} solutions in {} families)",
+            methods_named(&args.set),
             p.starts.total,
             p.starts.converged,
             per_start(&results),
@@ -224,6 +225,15 @@ fn bench_optimise(args: &BenchArgs, search: SearchMethod) -> CliResult {
             )?;
         }
         Ok(())
+    }
+}
+
+/// ` with search.KEY=VALUE …` for a run with `--set` methods, else empty.
+fn methods_named(sets: &[String]) -> String {
+    if sets.is_empty() {
+        String::new()
+    } else {
+        format!(" with {}", sets.join(" "))
     }
 }
 

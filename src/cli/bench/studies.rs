@@ -106,8 +106,9 @@ pub fn bench_studies(args: &BenchArgs, search: SearchMethod) -> CliResult {
     let threads = rayon::current_num_threads();
     if !args.json {
         println!(
-            "bench studies at {} on {threads} threads",
-            REDUCED.join(" ")
+            "bench studies at {}{} on {threads} threads",
+            REDUCED.join(" "),
+            super::methods_named(&args.set)
         );
     }
     let mut rows = Vec::new();
