@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 use super::error::{CliError, CliResult};
 use super::output::print_json;
 use crate::model::{Bird, EvalOptions, FlightCondition, Kinematics, Resolution, WingModel};
+use crate::study::error::SetError;
 use crate::study::method::SearchMethod;
 use crate::study::wake_study::WakeControl;
 
@@ -66,8 +67,6 @@ pub fn run(args: &BenchArgs) -> CliResult {
             args.seconds
         )));
     }
-    let search =
-        SearchMethod::from_sets(&args.set).map_err(|e| CliError::BadInput(e.to_string()))?;
     let takes_methods = matches!(args.target, BenchTarget::Optimise | BenchTarget::Studies);
     if !args.set.is_empty() && !takes_methods {
         return Err(CliError::BadInput(format!(
@@ -75,6 +74,7 @@ pub fn run(args: &BenchArgs) -> CliResult {
             args.set[0]
         )));
     }
+    let search = search_methods(&args.set)?;
     match args.target {
         BenchTarget::Eval => bench_eval(args),
         BenchTarget::Optimise => bench_optimise(args, search),
@@ -226,6 +226,35 @@ fn bench_optimise(args: &BenchArgs, search: SearchMethod) -> CliResult {
         }
         Ok(())
     }
+}
+
+/// The defaults with each `--set search.KEY=VALUE` applied in order; any
+/// other key is bad input naming the search keys.
+fn search_methods(sets: &[String]) -> CliResult<SearchMethod> {
+    let valid = || {
+        SearchMethod::keys()
+            .map(|(key, values)| format!("{key} ({values})"))
+            .to_vec()
+    };
+    let mut method = SearchMethod::default();
+    let overrides = crate::preset::any::parse_overrides(None, sets, valid)
+        .map_err(|e| CliError::BadInput(e.to_string()))?;
+    for o in overrides {
+        let known = method
+            .set(&o.key, &o.value)
+            .map_err(|e| CliError::BadInput(e.to_string()))?;
+        if !known {
+            return Err(CliError::BadInput(
+                SetError::UnknownKey {
+                    key: o.key,
+                    scope: " for a benchmark".into(),
+                    valid: valid().join(", "),
+                }
+                .to_string(),
+            ));
+        }
+    }
+    Ok(method)
 }
 
 /// ` with search.KEY=VALUE …` for a run with `--set` methods, else empty.

@@ -220,33 +220,6 @@ impl SearchMethod {
         ]
     }
 
-    /// The defaults with each `search.KEY=VALUE` of `sets` applied in
-    /// order (`wingbeat bench --set`); any other key is refused.
-    pub fn from_sets(sets: &[String]) -> Result<Self, SetError> {
-        let valid = || {
-            Self::keys()
-                .map(|(key, values)| format!("{key} ({values})"))
-                .join(", ")
-        };
-        let mut method = SearchMethod::default();
-        for set in sets {
-            let Some((key, value)) = set.split_once('=') else {
-                return Err(SetError::NotKeyValue {
-                    set: set.clone(),
-                    valid: valid(),
-                });
-            };
-            if !method.set(key.trim(), value.trim())? {
-                return Err(SetError::UnknownKey {
-                    key: key.into(),
-                    scope: " for a benchmark".into(),
-                    valid: valid(),
-                });
-            }
-        }
-        Ok(method)
-    }
-
     /// Apply `search.NAME=VALUE`; `Ok(false)` if `key` is not a search key.
     pub fn set(&mut self, key: &str, value: &str) -> Result<bool, SetError> {
         match key {
