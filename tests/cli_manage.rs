@@ -606,6 +606,11 @@ fn every_command_gives_the_same_exit_code_for_the_same_error() {
             &["search.qp", "simplex", "active-set or clarabel"],
         ),
         (
+            vec!["run", "min-power-cruise", "--set", "search.kernel=slow"],
+            2,
+            &["search.kernel", "slow", "fast, reference"],
+        ),
+        (
             vec!["bench", "optimise", "--set", "mesh.points_per_variable=2"],
             2,
             &["mesh.points_per_variable", "search.early_stop"],

@@ -1,9 +1,10 @@
-//! The fast search methods, opt-in (the active-set QP and early stopping,
-//! with finite differences: [`FAST`]), find the same minima as the methods
-//! before them, the defaults but for the warm starts
-//! (`search.derivatives=finite-difference`, `search.qp=clarabel`,
-//! `search.early_stop=false`, `search.refinement=central`, `search.warm_starts=final`,
-//! `search.fd_warm_start=false`)
+//! The defaults and the fast search methods, opt-in (the active-set QP and
+//! early stopping, with finite differences: [`FAST`]), find the same minima
+//! as the methods before them, the defaults but for the warm starts and
+//! the blade-element kernel ([`PREVIOUS`]: `search.derivatives=finite-difference`,
+//! `search.qp=clarabel`, `search.early_stop=false`, `search.refinement=central`,
+//! `search.warm_starts=final`, `search.fd_warm_start=false`,
+//! `search.kernel=reference`)
 //! on the chapter-5 studies at reduced settings,
 //! and their results are bit-identical for any number of threads
 //! (docs/performance.md). They are not the defaults because at defaults
@@ -32,6 +33,7 @@ const PREVIOUS: &[&str] = &[
     "search.refinement=central",
     "search.warm_starts=final",
     "search.fd_warm_start=false",
+    "search.kernel=reference",
 ];
 
 /// The fast search: the active-set QP and early stopping (opt-in).
@@ -155,14 +157,20 @@ fn disagreements(study: &str, fast: &PointResult, previous: &PointResult) -> Vec
 }
 
 #[test]
-fn the_fast_search_finds_the_same_families_and_minima_as_the_previous_methods() {
+fn the_default_and_the_fast_search_find_the_same_families_and_minima_as_the_previous_methods() {
     let mut wrong = Vec::new();
     for (study, sets) in STUDIES {
-        let fast = run(study, sets, FAST, 2);
         let previous = run(study, sets, PREVIOUS, 2);
-        assert_eq!(fast.points.len(), previous.points.len());
-        for (f, p) in fast.points.iter().zip(&previous.points) {
-            wrong.extend(disagreements(study, f, p));
+        for method in [&[][..], FAST] {
+            let new = run(study, sets, method, 2);
+            assert_eq!(new.points.len(), previous.points.len());
+            for (n, p) in new.points.iter().zip(&previous.points) {
+                wrong.extend(
+                    disagreements(study, n, p)
+                        .into_iter()
+                        .map(|w| format!("{method:?}: {w}")),
+                );
+            }
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));

@@ -9,28 +9,37 @@ use super::induced_jacobian::{self, InducedDirections, InducedSums};
 use super::kernel::{ElementConstants, GroupSums, GroupVelocity};
 use super::variant::Variant;
 use super::workspace::Workspace;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 /// Which blade-element kernel an evaluation uses (both run the same
-/// momentum iteration, `model/momentum.rs`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+/// momentum iteration, `model/momentum.rs`; they agree to ≤ 1e-14
+/// relative, `tests/kernel_agreement.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
 pub enum Kernel {
     /// The multiplied-out loads of `model/element_loads.rs`.
     #[default]
     Fast,
     /// The kernel before issue 16 (`model/kernel.rs`), kept to measure the
-    /// default against.
+    /// default against (`--set search.kernel=reference`).
     Reference,
 }
 
 impl Kernel {
-    /// `fast` or `reference`.
-    pub fn name(self) -> &'static str {
+    /// Both kernels, for help texts.
+    pub const ALL: [Kernel; 2] = [Kernel::Fast, Kernel::Reference];
+
+    /// `fast` or `reference` (`--set search.kernel`).
+    pub fn name(&self) -> &'static str {
         match self {
             Kernel::Fast => "fast",
             Kernel::Reference => "reference",
         }
     }
 }
+
+crate::model::named::parse_by_name!(Kernel, "blade-element kernel", name);
 
 /// Scratch of the fast pass.
 #[derive(Debug, Default)]

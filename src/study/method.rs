@@ -5,8 +5,9 @@
 //! finite-difference neighbours start their momentum iteration from their
 //! base point's. Every choice keeps the thesis's mesh as the set of starts.
 //! The defaults are the methods before issue 16 except the screened warm
-//! starts, the one faster method that finds the same families and minima
-//! at defaults everywhere it was checked; the faster methods are opt-in
+//! starts and the fast blade-element kernel (`search.kernel`), the two
+//! faster methods that find the same families everywhere they were checked
+//! at defaults; the faster methods are opt-in
 //! (`--set search.qp=active-set`, `search.early_stop=true`,
 //! `search.derivatives=exact`, `search.fd_warm_start=true`, ...), and
 //! [`SearchMethod::previous`] stays reachable for side-by-side checks.
@@ -16,6 +17,7 @@ use serde::{Deserialize, Serialize};
 use super::error::SetError;
 use super::parse::invalid;
 use crate::model::named::parse_by_name;
+use crate::model::Kernel;
 use crate::optimise::QpMethod;
 
 /// How the SQP gets the gradient of the cost and of the balance.
@@ -143,6 +145,13 @@ pub struct SearchMethod {
     /// spec without it started every evaluation from the balance guess.
     #[serde(default)]
     pub fd_warm_start: bool,
+    /// The blade-element kernel of every evaluation (with exact
+    /// derivatives the search's gradient evaluations, value and tangents,
+    /// are the fast kernel's either way); a stored spec without
+    /// it ran [`Kernel::Fast`], which every session with a `search` entry
+    /// has.
+    #[serde(default)]
+    pub kernel: Kernel,
 }
 
 impl Default for SearchMethod {
@@ -166,6 +175,12 @@ impl Default for SearchMethod {
     ///   the solution of extension-constrained's "E = 1" point at 20 m/s
     ///   (`tests/studies.rs`) and a family of acceleration at 4 m/s, −0.5 g
     ///   ("The refinement");
+    /// * the fast kernel (the default since issue 16's first stage) is
+    ///   not opt-in although against the reference kernel it moves climb's
+    ///   global minimum at 12 m/s and 15° descent by 2.2e-5: the loads agree
+    ///   to 1e-14, and polished the two agree there to 5e-14, so the
+    ///   unpolished minimum resolves its flat valley no better
+    ///   (docs/performance.md, "Against the code the issue measured");
     /// * polishing moves today's powers up by up to 1.8e-5 (today's
     ///   refinements end with the lift short within the balance tolerance)
     ///   and drops one of climb's 56 families ("Polishing").
@@ -178,13 +193,15 @@ impl Default for SearchMethod {
             polish: false,
             warm_starts: WarmStarts::Screened,
             fd_warm_start: false,
+            kernel: Kernel::Fast,
         }
     }
 }
 
 impl SearchMethod {
     /// The methods before issue 16 (finite differences, Clarabel, every
-    /// start run to its end): what a stored study without a `search` entry ran.
+    /// start run to its end, every warm start at the final resolution, the
+    /// reference kernel): what a stored study without a `search` entry ran.
     pub fn previous() -> Self {
         SearchMethod {
             derivatives: Derivatives::FiniteDifference,
@@ -194,11 +211,12 @@ impl SearchMethod {
             polish: false,
             warm_starts: WarmStarts::previous(),
             fd_warm_start: false,
+            kernel: Kernel::Reference,
         }
     }
 
     /// The `--set` keys, with their value syntax.
-    pub fn keys() -> [(&'static str, String); 7] {
+    pub fn keys() -> [(&'static str, String); 8] {
         let names = |all: &[&str]| all.join(" | ");
         [
             (
@@ -217,18 +235,14 @@ impl SearchMethod {
                 names(&WarmStarts::ALL.map(|w| w.name())),
             ),
             ("search.fd_warm_start", "true | false".into()),
+            ("search.kernel", names(&Kernel::ALL.map(|k| k.name()))),
         ]
     }
 
     /// Apply `search.NAME=VALUE`; `Ok(false)` if `key` is not a search key.
     pub fn set(&mut self, key: &str, value: &str) -> Result<bool, SetError> {
         match key {
-            "search.derivatives" => {
-                self.derivatives = value.parse().map_err(|source| SetError::Name {
-                    key: key.into(),
-                    source,
-                })?
-            }
+            "search.derivatives" => self.derivatives = parse_name(key, value)?,
             "search.qp" => {
                 self.qp = QpMethod::ALL
                     .into_iter()
@@ -238,22 +252,24 @@ impl SearchMethod {
             "search.early_stop" => self.early_stop = parse_bool(key, value)?,
             "search.polish" => self.polish = parse_bool(key, value)?,
             "search.fd_warm_start" => self.fd_warm_start = parse_bool(key, value)?,
-            "search.refinement" => {
-                self.refinement = value.parse().map_err(|source| SetError::Name {
-                    key: key.into(),
-                    source,
-                })?
-            }
-            "search.warm_starts" => {
-                self.warm_starts = value.parse().map_err(|source| SetError::Name {
-                    key: key.into(),
-                    source,
-                })?
-            }
+            "search.refinement" => self.refinement = parse_name(key, value)?,
+            "search.warm_starts" => self.warm_starts = parse_name(key, value)?,
+            "search.kernel" => self.kernel = parse_name(key, value)?,
             _ => return Ok(false),
         }
         Ok(true)
     }
+}
+
+/// A named value (`exact`, `central`, …) of `key`.
+fn parse_name<T>(key: &str, value: &str) -> Result<T, SetError>
+where
+    T: std::str::FromStr<Err = crate::model::named::UnknownName>,
+{
+    value.parse().map_err(|source| SetError::Name {
+        key: key.into(),
+        source,
+    })
 }
 
 /// A `true | false` value of `key`.

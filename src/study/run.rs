@@ -120,7 +120,11 @@ fn plan_points(
                 name: point.spec.bird.clone(),
                 source,
             })?;
-            let model = |r| WingModel::new(&bird, r).map_err(StudyError::model);
+            let model = |r| {
+                WingModel::new(&bird, r)
+                    .map(|m| m.with_kernel(point.spec.search.kernel))
+                    .map_err(StudyError::model)
+            };
             let free = point.variables.free_variables().len();
             Ok(PointPlan {
                 search_model: model(point.spec.search_resolution)?,
