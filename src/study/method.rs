@@ -170,7 +170,9 @@ impl Default for SearchMethod {
     ///   docs/performance.md "Reduced settings"), although they find the same
     ///   answers on min-power-cruise, cruise-speed-sweep and climb;
     /// * exact derivatives in the search give a climb global minimum
-    ///   1.2e-5 higher, 1.8e-3 (scaled) away, at 8 m/s and 15° descent;
+    ///   1.2e-5 higher, 1.8e-3 (scaled) away, at 8 m/s and 15° descent,
+    ///   and miss acceleration's marginal 62.7 W family at 4 m/s, −0.5 g
+    ///   (73 of 74 families) and species-validation's common gull third;
     /// * the refinement by exact gradients then central differences loses
     ///   the solution of extension-constrained's "E = 1" point at 20 m/s
     ///   (`tests/studies.rs`) and a family of acceleration at 4 m/s, −0.5 g
