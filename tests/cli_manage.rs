@@ -605,6 +605,18 @@ fn every_command_gives_the_same_exit_code_for_the_same_error() {
             2,
             &["search.qp", "simplex", "active-set or clarabel"],
         ),
+        // Regression: a --set of a key a part sets itself was accepted and
+        // silently had no effect (acceleration ran all 45 points at its
+        // five accelerations).
+        (
+            vec!["run", "acceleration", "--set", "axes.acceleration_ms2=0"],
+            2,
+            &[
+                "axes.acceleration_ms2=0",
+                "part `4 and 12 m/s`",
+                "cruise-speed-sweep",
+            ],
+        ),
         (
             vec!["run", "min-power-cruise", "--set", "search.kernel=slow"],
             2,

@@ -72,9 +72,8 @@ fn run(study: &str, sets: &[&str], method: &[&str], threads: usize) -> StudyResu
         .chain(method)
         .map(|s| s.to_string())
         .collect();
-    let (mut spec, _) =
-        preset::study::build(study, None, &all).unwrap_or_else(|e| panic!("{study}: {e}"));
-    spec.parts.clear();
+    let spec =
+        preset::study::build_without_parts(study, &all).unwrap_or_else(|e| panic!("{study}: {e}"));
     run_spec(&spec, threads)
 }
 

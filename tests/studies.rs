@@ -18,6 +18,19 @@ fn run(study: &str, sets: &[&str]) -> StudyResults {
     let all: Vec<String> = SMALL.iter().chain(sets).map(|s| s.to_string()).collect();
     let (spec, _) =
         preset::study::build(study, None, &all).unwrap_or_else(|e| panic!("{study}: {e}"));
+    run_spec(&spec)
+}
+
+/// One condition of a study with parts: its parts dropped, then `sets`
+/// (`preset::study::build_without_parts`).
+fn run_one_part(study: &str, sets: &[&str]) -> StudyResults {
+    let all: Vec<String> = SMALL.iter().chain(sets).map(|s| s.to_string()).collect();
+    let spec =
+        preset::study::build_without_parts(study, &all).unwrap_or_else(|e| panic!("{study}: {e}"));
+    run_spec(&spec)
+}
+
+fn run_spec(spec: &wingbeat::study::spec::StudySpec) -> StudyResults {
     let resolve = preset::bird::resolve;
     let cancel = AtomicBool::new(false);
     let quiet = |_| {};
@@ -26,7 +39,7 @@ fn run(study: &str, sets: &[&str]) -> StudyResults {
         progress: &quiet,
         checkpoints: &NoCheckpoints,
     };
-    run_study(&spec, &resolve, &control).unwrap()
+    run_study(spec, &resolve, &control).unwrap()
 }
 
 fn global(p: &PointResult) -> &Solution {
@@ -146,22 +159,32 @@ fn power_loading_is_reported_per_bird_and_wing_loading() {
 
 #[test]
 fn acceleration_tilts_the_stroke_plane_up() {
-    // §5.4.1, Fig 48: the stroke-plane angle increases with acceleration.
-    let r = run(
+    // §5.4.1, Fig 49: at 4 m/s the stroke-plane angle increases with
+    // acceleration. (At 12 m/s, Fig 48, the +0.25 g optimum is another mode
+    // with Φ on its bound and γ below level flight's: docs/studies.md.)
+    let r = run_one_part(
         "acceleration",
-        &["speeds=12", "axes.acceleration_ms2=-2.4525,0,2.4525"],
+        &["speeds=4", "axes.acceleration_ms2=-2.4525,0,2.4525"],
     );
-    let first = &r.points[..3];
-    let gamma: Vec<f64> = first.iter().map(|p| global(p).stroke_plane_deg).collect();
+    assert_eq!(r.points.len(), 3);
+    let gamma: Vec<f64> = r
+        .points
+        .iter()
+        .map(|p| global(p).stroke_plane_deg)
+        .collect();
     assert!(gamma[0] < gamma[1] && gamma[1] < gamma[2], "γ = {gamma:?}");
-    let power: Vec<f64> = first.iter().map(|p| global(p).power_w).collect();
+    let power: Vec<f64> = r.points.iter().map(|p| global(p).power_w).collect();
     assert!(power[2] > power[1], "accelerating costs power");
 }
 
 #[test]
-fn climbing_tilts_the_stroke_plane_like_acceleration_and_costs_power() {
-    // §5.5.2: shallow climb ≈ acceleration (eq 7); climbing needs more thrust.
-    let r = run(
+fn climbing_at_a_shallow_angle_flies_like_acceleration_and_costs_power() {
+    // §5.5.2: climbing at a shallow angle is equivalent to accelerating
+    // (eq 7: 15° needs g sin 15° = 0.259 g along the path, with cos 15° =
+    // 0.966 of the weight), so the kinematics of a 15° climb resemble those
+    // of +0.25 g (Figs 51, 54), with a greater elevation amplitude than
+    // level flight; climbing costs power and descending saves it.
+    let r = run_one_part(
         "climb",
         &[
             "speeds=12",
@@ -169,19 +192,30 @@ fn climbing_tilts_the_stroke_plane_like_acceleration_and_costs_power() {
             "bounds.stroke_plane_deg=-90:0",
         ],
     );
-    let first = &r.points[..3];
-    let g: Vec<&Solution> = first.iter().map(global).collect();
-    assert!(
-        g[0].stroke_plane_deg > g[1].stroke_plane_deg,
-        "climb tilts γ up: {} vs {}",
-        g[0].stroke_plane_deg,
-        g[1].stroke_plane_deg
-    );
-    assert!(
-        g[2].stroke_plane_deg < g[1].stroke_plane_deg,
-        "descent tilts γ down"
-    );
+    assert_eq!(r.points.len(), 3);
+    let g: Vec<&Solution> = r.points.iter().map(global).collect();
     assert!(g[0].power_w > g[1].power_w && g[1].power_w > g[2].power_w);
+    assert!(
+        g[0].elevation_deg > g[1].elevation_deg,
+        "climb raises Φ: {} vs {}",
+        g[0].elevation_deg,
+        g[1].elevation_deg
+    );
+    let accelerating = run_one_part(
+        "acceleration",
+        &["speeds=12", "axes.acceleration_ms2=2.4525"],
+    );
+    let a = global(&accelerating.points[0]);
+    let climb = g[0];
+    // Bounds: 0.259 g against 0.25 g and 3.4 % less lift differ by a few
+    // per cent in force, so a few per cent in f and power and a few degrees.
+    assert!(
+        (climb.frequency_hz - a.frequency_hz).abs() < 0.05 * a.frequency_hz
+            && (climb.elevation_deg - a.elevation_deg).abs() < 5.0
+            && (climb.stroke_plane_deg - a.stroke_plane_deg).abs() < 5.0
+            && (climb.power_w - a.power_w).abs() < 0.05 * a.power_w,
+        "climb 15° {climb:?} against +0.25 g {a:?}"
+    );
     let h = &r.summary["headline"];
     assert!(
         h["min_cost_of_vertical_transport"]["climb_angle_deg"]

@@ -160,7 +160,27 @@ pub fn build(
     bird: Option<&str>,
     sets: &[String],
 ) -> Result<(StudySpec, Vec<crate::session::Override>), BuildError> {
-    let (mut spec, mut files) = load_with_files(study)?;
+    let (spec, files) = load_with_files(study)?;
+    apply_overrides(spec, files, bird, sets)
+}
+
+/// [`build`] with the preset's parts dropped first, so that `sets` (which
+/// may then set what a part did, such as climb's `axes.descent_deg`)
+/// make one condition of a study with parts, e.g. climb at 12 m/s and
+/// ±15° with climb's bounds. A validation study makes its parts from its
+/// data again.
+pub fn build_without_parts(study: &str, sets: &[String]) -> Result<StudySpec, BuildError> {
+    let (mut spec, files) = load_with_files(study)?;
+    spec.parts.clear();
+    apply_overrides(spec, files, None, sets).map(|(spec, _)| spec)
+}
+
+fn apply_overrides(
+    mut spec: StudySpec,
+    mut files: Option<DataFiles>,
+    bird: Option<&str>,
+    sets: &[String],
+) -> Result<(StudySpec, Vec<crate::session::Override>), BuildError> {
     let mut overrides = super::any::parse_overrides(bird, sets, || {
         crate::study::spec::set_keys()
             .into_iter()

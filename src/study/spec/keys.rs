@@ -250,6 +250,9 @@ impl StudySpec {
                     .into(),
             });
         }
+        if let Some(e) = self.part_override_of(sets) {
+            return Err(e);
+        }
         for &(k, v) in sets {
             let Some(name) = k.strip_prefix("fixed.") else {
                 continue;
@@ -264,6 +267,28 @@ impl StudySpec {
             }
         }
         Ok(())
+    }
+
+    /// A `--set` of a key that one of the study's parts sets itself: each
+    /// part applies its own settings after the command line's
+    /// ([`StudySpec::points`]), so the value would not reach that part.
+    fn part_override_of(&self, sets: &[(&str, &str)]) -> Option<SetError> {
+        sets.iter().find_map(|&(k, v)| {
+            let (part, own) = self.parts.iter().find_map(|part| {
+                part.sets
+                    .iter()
+                    .find(|own| own.split_once('=').is_some_and(|(pk, _)| pk == k))
+                    .map(|own| (part, own))
+            })?;
+            Some(SetError::Contradiction {
+                first: format!("{k}={v}"),
+                second: format!("part `{}`'s own {own}", part.name),
+                why: "a part applies its own settings after --set, so this value would not \
+                      reach it; for one condition run cruise-speed-sweep with the same keys, \
+                      or drop this --set"
+                    .into(),
+            })
+        })
     }
 
     /// Apply one `--set KEY=VALUE`.
