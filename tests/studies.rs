@@ -158,10 +158,11 @@ fn power_loading_is_reported_per_bird_and_wing_loading() {
 }
 
 #[test]
-fn acceleration_tilts_the_stroke_plane_up() {
+fn acceleration_tilts_the_stroke_plane_at_4_ms_and_retracts_the_upstroke_at_12_ms() {
     // §5.4.1, Fig 49: at 4 m/s the stroke-plane angle increases with
-    // acceleration. (At 12 m/s, Fig 48, the +0.25 g optimum is another mode
-    // with Φ on its bound and γ below level flight's: docs/studies.md.)
+    // acceleration. (At 12 m/s, Fig 48, the global minimum changes family
+    // between 0 and +0.25 g, to a retracted upstroke with Φ on its bound and
+    // γ below level flight's; within that family γ rises: docs/studies.md.)
     let r = run_one_part(
         "acceleration",
         &["speeds=4", "axes.acceleration_ms2=-2.4525,0,2.4525"],
@@ -175,6 +176,17 @@ fn acceleration_tilts_the_stroke_plane_up() {
     assert!(gamma[0] < gamma[1] && gamma[1] < gamma[2], "γ = {gamma:?}");
     let power: Vec<f64> = r.points.iter().map(|p| global(p).power_w).collect();
     assert!(power[2] > power[1], "accelerating costs power");
+    // §5.4.1: at 12 m/s acceleration goes with more upstroke retraction
+    // (a smaller extension E).
+    let fast = run_one_part(
+        "acceleration",
+        &["speeds=12", "axes.acceleration_ms2=-2.4525,0,2.4525"],
+    );
+    let extension: Vec<f64> = fast.points.iter().map(|p| global(p).extension).collect();
+    assert!(
+        extension[0] > extension[1] && extension[1] > extension[2],
+        "E = {extension:?}"
+    );
 }
 
 #[test]
