@@ -7,7 +7,7 @@
 //! `search.kernel=reference`)
 //! on the chapter-5 studies at reduced settings,
 //! and their results are bit-identical for any number of threads
-//! (docs/performance.md). They are not the defaults because at defaults
+//! (docs/performance.md). The fast methods are not the defaults because at defaults
 //! they lose species-validation families (docs/performance.md, "Reduced
 //! settings").
 

@@ -179,10 +179,13 @@ impl Default for SearchMethod {
     ///   ("The refinement");
     /// * the fast kernel (the default since issue 16's first stage) is
     ///   not opt-in although against the reference kernel it moves climb's
-    ///   global minimum at 12 m/s and 15° descent by 2.2e-5: the loads agree
-    ///   to 1e-14, and polished the two agree there to 5e-14, so the
-    ///   unpolished minimum resolves its flat valley no better
-    ///   (docs/performance.md, "Against the code the issue measured");
+    ///   global minimum at 12 m/s and 15° descent by 2.2e-5 and
+    ///   acceleration's at 4 m/s and −0.5 g by 2.5e-4: the loads agree to
+    ///   1e-14 and both reference minima have the lift short within the
+    ///   balance tolerance; polished, the kernels agree to 5e-14 at the
+    ///   climb point, and at the acceleration point neither finds that
+    ///   (marginal) family (docs/performance.md, "Against the code the
+    ///   issue measured");
     /// * polishing moves today's powers up by up to 1.8e-5 (today's
     ///   refinements end with the lift short within the balance tolerance)
     ///   and drops one of climb's 56 families ("Polishing").
