@@ -186,9 +186,11 @@ impl Default for SearchMethod {
     ///   climb point, and at the acceleration point neither finds that
     ///   (marginal) family (docs/performance.md, "Against the code the
     ///   issue measured");
-    /// * polishing moves today's powers up by up to 1.8e-5 (today's
+    /// * polishing moves today's powers up by up to 2.6e-5 (today's
     ///   refinements end with the lift short within the balance tolerance)
-    ///   and drops one of climb's 56 families ("Polishing").
+    ///   and misses acceleration's marginal 62.7 W family at 4 m/s, −0.5 g;
+    ///   with the previous methods it keeps climb's 56 families, with
+    ///   exact derivatives 55 ("Polishing").
     fn default() -> Self {
         SearchMethod {
             derivatives: Derivatives::FiniteDifference,
