@@ -188,9 +188,10 @@ impl Default for SearchMethod {
     ///   issue measured");
     /// * polishing moves today's powers up by up to 2.6e-5 (today's
     ///   refinements end with the lift short within the balance tolerance)
-    ///   and misses acceleration's marginal 62.7 W family at 4 m/s, −0.5 g;
-    ///   with the previous methods it keeps climb's 56 families, with
-    ///   exact derivatives 55 ("Polishing").
+    ///   and misses marginal families (acceleration's 62.7 W family at
+    ///   4 m/s, −0.5 g; 8 of optimised-sensitivity's 40); with the previous
+    ///   methods it keeps climb's 56 families, with exact derivatives 55
+    ///   ("Polishing", "Both polished").
     fn default() -> Self {
         SearchMethod {
             derivatives: Derivatives::FiniteDifference,
