@@ -15,7 +15,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::error::SetError;
-use super::parse::invalid;
+use super::parse::{by_name, invalid};
 use crate::model::named::parse_by_name;
 use crate::model::Kernel;
 use crate::optimise::QpMethod;
@@ -250,7 +250,7 @@ impl SearchMethod {
     /// Apply `search.NAME=VALUE`; `Ok(false)` if `key` is not a search key.
     pub fn set(&mut self, key: &str, value: &str) -> Result<bool, SetError> {
         match key {
-            "search.derivatives" => self.derivatives = parse_name(key, value)?,
+            "search.derivatives" => self.derivatives = by_name(key, value)?,
             "search.qp" => {
                 self.qp = QpMethod::ALL
                     .into_iter()
@@ -260,24 +260,13 @@ impl SearchMethod {
             "search.early_stop" => self.early_stop = parse_bool(key, value)?,
             "search.polish" => self.polish = parse_bool(key, value)?,
             "search.fd_warm_start" => self.fd_warm_start = parse_bool(key, value)?,
-            "search.refinement" => self.refinement = parse_name(key, value)?,
-            "search.warm_starts" => self.warm_starts = parse_name(key, value)?,
-            "search.kernel" => self.kernel = parse_name(key, value)?,
+            "search.refinement" => self.refinement = by_name(key, value)?,
+            "search.warm_starts" => self.warm_starts = by_name(key, value)?,
+            "search.kernel" => self.kernel = by_name(key, value)?,
             _ => return Ok(false),
         }
         Ok(true)
     }
-}
-
-/// A named value (`exact`, `central`, …) of `key`.
-fn parse_name<T>(key: &str, value: &str) -> Result<T, SetError>
-where
-    T: std::str::FromStr<Err = crate::model::named::UnknownName>,
-{
-    value.parse().map_err(|source| SetError::Name {
-        key: key.into(),
-        source,
-    })
 }
 
 /// A `true | false` value of `key`.

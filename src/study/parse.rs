@@ -43,6 +43,18 @@ fn out_of_range(key: &str, value: &str, item: impl fmt::Display, allowed: String
     }
 }
 
+/// A name of a closed set (a cost, a model variant, a variable, a search
+/// method) as the value of `key`.
+pub fn by_name<T: std::str::FromStr<Err = crate::model::named::UnknownName>>(
+    key: &str,
+    name: &str,
+) -> Result<T, SetError> {
+    name.parse().map_err(|source| SetError::Name {
+        key: key.into(),
+        source,
+    })
+}
+
 /// A value of the wrong form, in words.
 pub fn invalid(key: &str, value: &str, problem: impl Into<String>) -> SetError {
     SetError::Invalid {

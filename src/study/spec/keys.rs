@@ -3,17 +3,16 @@
 //! parameters, sweep axes, and `bounds.*`/`fixed.*` for every variable of
 //! `model::VARIABLES`. Values are parsed by [`crate::study::parse`].
 
-use std::str::FromStr;
-
 use super::{Axis, Speeds, StudySpec};
 use crate::model::kinematics::{ACCELERATION_RANGE_MS2, DESCENT_RANGE_DEG};
-use crate::model::named::UnknownName;
 use crate::model::{Bird, Resolution, Variable, Variant};
 use crate::study::error::SetError;
 use crate::study::flight::Cost;
 use crate::study::method::SearchMethod;
 use crate::study::multistart::POINTS_PER_VARIABLE;
-use crate::study::parse::{bounds, integer_in, invalid, number, number_in, span, sweep_in};
+use crate::study::parse::{
+    bounds, by_name, integer_in, invalid, number, number_in, span, sweep_in,
+};
 
 /// Bird parameters a study may change, with the range the model accepts.
 pub const BIRD_KEYS: &[(&str, f64, f64)] = &[
@@ -160,14 +159,6 @@ pub fn set_keys() -> Vec<SetKey> {
     keys.into_iter()
         .map(|(key, help)| SetKey { key, help })
         .collect()
-}
-
-/// A name of a closed set (a cost, a model variant, a variable).
-fn by_name<T: FromStr<Err = UnknownName>>(key: &str, name: &str) -> Result<T, SetError> {
-    name.parse().map_err(|source| SetError::Name {
-        key: key.into(),
-        source,
-    })
 }
 
 /// A number of blade elements `N_j`.
