@@ -102,12 +102,22 @@ fn bad_set_keys_and_values_exit_2_with_the_valid_keys() {
         ("speeds=0:24", "START:STOP:STEP"),
         ("fixed.extension=abc", "not a finite number"),
         ("noequals", "expected KEY=VALUE"),
+        ("search.method=quick", "allowed: default, fast, previous"),
     ] {
         let out = wingbeat(&h, &["run", "min-power-cruise", "--set", set]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{set}: {err}");
         assert!(err.contains(needle), "{set}: `{needle}` not in {err}");
     }
+    // A method set after a search key would silently undo that key.
+    let undone = ["--set", "search.polish=true", "--set", "search.method=fast"];
+    let out = wingbeat(&h, &[&["run", "min-power-cruise"][..], &undone].concat());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("search.polish=true") && err.contains("give search.method first"),
+        "{err}"
+    );
     // Nothing was created for rejected input.
     let listing = json(&wingbeat(&h, &["sessions", "--json"]));
     assert_eq!(listing["sessions"].as_array().unwrap().len(), 0);

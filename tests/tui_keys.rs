@@ -128,6 +128,41 @@ fn launch_form_validates_inline_and_launches_through_the_cli() {
 }
 
 #[test]
+fn the_launch_form_picks_the_fast_search_in_one_field() {
+    let home = Home::empty();
+    let mut app = home.app();
+    press(&mut app, KeyCode::Char('r'));
+    let Some(Overlay::Launch(f)) = &app.overlay else {
+        panic!("r opens the launch form")
+    };
+    let row = f.fields.iter().position(|f| f.label == "search").unwrap();
+    assert_eq!(f.fields[row].value, "default", "the preset's methods");
+    for _ in 0..row {
+        press(&mut app, KeyCode::Down);
+    }
+    ctrl(&mut app, 'u');
+    type_str(&mut app, "quick");
+    let Some(Overlay::Launch(f)) = &app.overlay else {
+        panic!()
+    };
+    let error = f.fields[row].error.as_deref().unwrap();
+    assert!(
+        error.contains("search.method") && error.contains("fast"),
+        "{error}"
+    );
+    ctrl(&mut app, 'u');
+    type_str(&mut app, "fast");
+    press(&mut app, KeyCode::Enter);
+    assert_eq!(
+        app.take_effects(),
+        [Effect::Launch {
+            study: "min-power-cruise".into(),
+            sets: vec!["search.method=fast".into()],
+        }]
+    );
+}
+
+#[test]
 fn cancel_asks_first_and_sends_sigterm_through_an_effect() {
     let home = Home::with_fixtures();
     let mut app = home.app();

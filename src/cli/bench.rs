@@ -239,6 +239,11 @@ fn search_methods(sets: &[String]) -> CliResult<SearchMethod> {
     let mut method = SearchMethod::default();
     let overrides = crate::preset::any::parse_overrides(None, sets, valid)
         .map_err(|e| CliError::BadInput(e.to_string()))?;
+    let pairs: Vec<(&str, &str)> = overrides
+        .iter()
+        .map(|o| (o.key.as_str(), o.value.as_str()))
+        .collect();
+    SearchMethod::check_order(&pairs).map_err(|e| CliError::BadInput(e.to_string()))?;
     for o in overrides {
         let known = method
             .set(&o.key, &o.value)

@@ -115,6 +115,50 @@ impl WarmStarts {
 
 parse_by_name!(WarmStarts, "warm-start method", name);
 
+/// A named set of every search method (`--set search.method=NAME`), so
+/// one key picks a whole search: in the TUI's launch form and on the
+/// command line alike.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MethodSet {
+    /// [`SearchMethod::default`]: the methods that find the same families
+    /// everywhere they were checked.
+    Default,
+    /// [`SearchMethod::fast`]: exact derivatives, the active-set QP and
+    /// early stopping, the fastest search measured (docs/performance.md,
+    /// "One key for the fast search").
+    Fast,
+    /// [`SearchMethod::previous`]: the methods before issue 16.
+    Previous,
+}
+
+impl MethodSet {
+    /// Every set, for help texts.
+    pub const ALL: [MethodSet; 3] = [MethodSet::Default, MethodSet::Fast, MethodSet::Previous];
+
+    /// `--set search.method` name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            MethodSet::Default => "default",
+            MethodSet::Fast => "fast",
+            MethodSet::Previous => "previous",
+        }
+    }
+
+    /// The methods of this set.
+    pub fn methods(&self) -> SearchMethod {
+        match self {
+            MethodSet::Default => SearchMethod::default(),
+            MethodSet::Fast => SearchMethod::fast(),
+            MethodSet::Previous => SearchMethod::previous(),
+        }
+    }
+}
+
+parse_by_name!(MethodSet, "search method set", name);
+
+/// The `--set` key that sets every search method at once.
+pub const METHOD_SET_KEY: &str = "search.method";
+
 /// The methods of one study's search (`--set search.*`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SearchMethod {
@@ -223,10 +267,61 @@ impl SearchMethod {
         }
     }
 
+    /// The fastest search measured, opt-in: exact derivatives in the
+    /// search, the active-set QP and early stopping, the rest as
+    /// [`SearchMethod::default`]. At defaults it is 1.6–2.7× faster on
+    /// whole studies (3.2× on min-power-cruise) and finds the same families
+    /// on most, but other marginal families at a few points of four studies
+    /// (docs/performance.md, "The fastest opt-in search at defaults on the
+    /// other studies").
+    pub fn fast() -> Self {
+        SearchMethod {
+            derivatives: Derivatives::Exact,
+            qp: QpMethod::ActiveSet,
+            early_stop: true,
+            ..SearchMethod::default()
+        }
+    }
+
+    /// The named set these methods are, if they are one.
+    pub fn set_name(&self) -> Option<MethodSet> {
+        MethodSet::ALL.into_iter().find(|m| m.methods() == *self)
+    }
+
+    /// Refuses a `search.method` given after another `search.*` key
+    /// (`(key, value)` in order), which it would silently undo: the set
+    /// first, then the keys that change one method of it.
+    pub fn check_order(sets: &[(&str, &str)]) -> Result<(), SetError> {
+        let Some(set_at) = sets.iter().rposition(|(k, _)| *k == METHOD_SET_KEY) else {
+            return Ok(());
+        };
+        match sets[..set_at]
+            .iter()
+            .find(|(k, _)| k.starts_with("search.") && *k != METHOD_SET_KEY)
+        {
+            Some((key, value)) => Err(SetError::Contradiction {
+                first: format!("{key}={value}"),
+                second: format!("--set {METHOD_SET_KEY}={} after it", sets[set_at].1),
+                why: format!(
+                    "{METHOD_SET_KEY} sets every search method, so it would undo the earlier \
+                     key; give {METHOD_SET_KEY} first, then the keys that change one method"
+                ),
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// The `--set` keys, with their value syntax.
-    pub fn keys() -> [(&'static str, String); 8] {
+    pub fn keys() -> [(&'static str, String); 9] {
         let names = |all: &[&str]| all.join(" | ");
         [
+            (
+                METHOD_SET_KEY,
+                format!(
+                    "{} (every search.* key at once; a later search.* key changes one of them)",
+                    names(&MethodSet::ALL.map(|m| m.name()))
+                ),
+            ),
             (
                 "search.derivatives",
                 names(&Derivatives::ALL.map(|d| d.name())),
@@ -250,6 +345,7 @@ impl SearchMethod {
     /// Apply `search.NAME=VALUE`; `Ok(false)` if `key` is not a search key.
     pub fn set(&mut self, key: &str, value: &str) -> Result<bool, SetError> {
         match key {
+            METHOD_SET_KEY => *self = by_name::<MethodSet>(key, value)?.methods(),
             "search.derivatives" => self.derivatives = by_name(key, value)?,
             "search.qp" => {
                 self.qp = QpMethod::ALL
@@ -274,4 +370,65 @@ fn parse_bool(key: &str, value: &str) -> Result<bool, SetError> {
     value
         .parse()
         .map_err(|_| invalid(key, value, "give true or false"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Applies `sets` in order to the defaults.
+    fn with(sets: &[(&str, &str)]) -> SearchMethod {
+        let mut method = SearchMethod::default();
+        for (key, value) in sets {
+            assert!(method.set(key, value).unwrap(), "{key} is a search key");
+        }
+        method
+    }
+
+    #[test]
+    fn search_method_fast_is_its_three_keys() {
+        assert_eq!(
+            with(&[(METHOD_SET_KEY, "fast")]),
+            with(&[
+                ("search.derivatives", "exact"),
+                ("search.qp", "active-set"),
+                ("search.early_stop", "true"),
+            ])
+        );
+    }
+
+    #[test]
+    fn every_method_set_is_named_back_and_a_changed_one_is_none() {
+        for set in MethodSet::ALL {
+            assert_eq!(with(&[(METHOD_SET_KEY, set.name())]).set_name(), Some(set));
+        }
+        let changed = with(&[(METHOD_SET_KEY, "fast"), ("search.polish", "true")]);
+        assert!(changed.polish && changed.qp == QpMethod::ActiveSet);
+        assert_eq!(changed.set_name(), None);
+    }
+
+    #[test]
+    fn a_method_set_after_a_key_it_would_undo_is_refused() {
+        let sets = [("search.polish", "true"), (METHOD_SET_KEY, "fast")];
+        let e = SearchMethod::check_order(&sets).unwrap_err().to_string();
+        assert!(
+            e.contains("search.polish=true") && e.contains("search.method=fast"),
+            "{e}"
+        );
+        let first = [(METHOD_SET_KEY, "fast"), ("search.polish", "true")];
+        assert!(SearchMethod::check_order(&first).is_ok());
+        let other = [("mesh.points_per_variable", "2"), (METHOD_SET_KEY, "fast")];
+        assert!(SearchMethod::check_order(&other).is_ok());
+    }
+
+    #[test]
+    fn an_unknown_method_set_names_the_key_and_the_allowed_sets() {
+        let e = SearchMethod::default()
+            .set(METHOD_SET_KEY, "quick")
+            .unwrap_err()
+            .to_string();
+        for part in ["search.method", "quick", "default", "fast", "previous"] {
+            assert!(e.contains(part), "{e}");
+        }
+    }
 }

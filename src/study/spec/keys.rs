@@ -221,8 +221,10 @@ impl StudySpec {
     /// contradict each other or the study, where one would silently be
     /// ignored: a speed variable set (`fixed.speed_ms`, `bounds.speed_ms`)
     /// while the study sweeps listed `speeds` (every point flies its listed
-    /// speed), and one variable both fixed and bounded.
+    /// speed), one variable both fixed and bounded, and a `search.method`
+    /// after a `search.*` key it would undo.
     pub fn check_contradictions(&self, sets: &[(&str, &str)]) -> Result<(), SetError> {
+        SearchMethod::check_order(sets)?;
         let given = |key: &str| sets.iter().rev().find(|(k, _)| *k == key);
         let speed = Variable::SpeedMs.key();
         for key in [format!("fixed.{speed}"), format!("bounds.{speed}")] {

@@ -7,6 +7,7 @@ use serde_json::Value;
 use super::{bird_parameter, Speeds, StudySpec};
 use crate::model::{Bird, Variable};
 use crate::study::flight::Setting;
+use crate::study::method::METHOD_SET_KEY;
 
 fn number(x: f64) -> String {
     format!("{x}")
@@ -92,6 +93,11 @@ pub fn preset_value(spec: &StudySpec, bird: Option<&Bird>, key: &str) -> Option<
         "model" => spec.model.name().into(),
         "acceleration_ms2" => number(spec.acceleration_ms2),
         "descent_deg" => number(spec.descent_deg),
+        METHOD_SET_KEY => spec
+            .search
+            .set_name()
+            .map_or("custom", |set| set.name())
+            .into(),
         _ => return bird.and_then(|b| bird_parameter(b, key)).map(number),
     })
 }

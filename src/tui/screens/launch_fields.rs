@@ -5,6 +5,7 @@
 
 use crate::model::Variable;
 use crate::preset;
+use crate::study::method::METHOD_SET_KEY;
 use crate::study::spec::{preset_value, set_keys, StudySpec};
 use crate::study::wake_study::WakeSource;
 use crate::study::AnyStudy;
@@ -68,6 +69,7 @@ const PLAIN: &[(&str, &str)] = &[
     ("model", "model"),
     ("acceleration_ms2", "accel. (m/s²)"),
     ("descent_deg", "descent (°)"),
+    (METHOD_SET_KEY, "search"),
 ];
 
 /// The preset's value of a plain key (empty when it has none).
