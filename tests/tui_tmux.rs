@@ -149,14 +149,17 @@ fn launch(t: &Tmux, mesh: &str, resolution: Option<(&str, &str)>) {
     });
     t.keys(&["Down", "Down", "C-u"]);
     t.text(mesh);
-    if let Some((elements, timesteps)) = resolution {
+    let overrides = if let Some((elements, timesteps)) = resolution {
         t.keys(&["Down", "C-u"]);
         t.text(elements);
         t.keys(&["Down", "C-u"]);
         t.text(timesteps);
-    }
-    let overrides = if resolution.is_some() {
-        "3 overrides"
+        // Down past search N_j, search N_t, cost, model, accel. and
+        // descent to the "search" field: the fast search methods.
+        t.keys(&["Down"; 7]);
+        t.keys(&["C-u"]);
+        t.text("fast");
+        "4 overrides"
     } else {
         "1 override"
     };
@@ -176,7 +179,7 @@ fn launch_watch_open_export_and_quit() {
     }
     let home = tempfile::tempdir().unwrap();
     let t = Tmux::start("flow", home.path());
-    launch(&t, "2", Some(("8", "64")));
+    launch(&t, "2", Some(("8", "64"))); // and search = fast
     let s = t.wait_for("the job to finish", Duration::from_secs(300), |s| {
         s.contains("finished") && s.contains("100%")
     });
@@ -208,6 +211,14 @@ fn launch_watch_open_export_and_quit() {
     let dirs = sessions(home.path());
     assert_eq!(dirs.len(), 1, "{dirs:?}");
     assert_eq!(manifest(&dirs[0])["status"], "finished");
+    let results: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dirs[0].join("results.json")).unwrap()).unwrap();
+    let search = &results["settings"]["search"];
+    assert_eq!(
+        (&search["derivatives"], &search["qp"], &search["early_stop"]),
+        (&"exact".into(), &"active-set".into(), &true.into()),
+        "the form's search = fast reached the run: {search}"
+    );
     let csv = std::fs::read_to_string(dirs[0].join("exports/solutions.csv")).unwrap();
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
