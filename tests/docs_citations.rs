@@ -150,3 +150,25 @@ fn every_docs_citation_names_a_file_anchor_and_section_that_exist() {
         broken.join("\n")
     );
 }
+
+#[test]
+fn every_below_and_above_in_a_document_names_one_of_its_sections() {
+    let docs = documents();
+    let within = Regex::new(r#"\b(?:below|above),? \(?"([^"]+)""#).unwrap();
+    let mut broken = Vec::new();
+    for (name, doc) in &docs {
+        let path = root().join("docs").join(format!("{name}.md"));
+        let text = joined(&std::fs::read_to_string(path).unwrap());
+        for c in within.captures_iter(&text) {
+            let words = c[1].trim();
+            if !doc.sections.iter().any(|s| s.starts_with(words)) {
+                broken.push(format!("docs/{name}.md: no section \"{words}\""));
+            }
+        }
+    }
+    assert!(
+        broken.is_empty(),
+        "broken citations:\n{}",
+        broken.join("\n")
+    );
+}
