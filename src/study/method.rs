@@ -318,7 +318,7 @@ impl SearchMethod {
             (
                 METHOD_SET_KEY,
                 format!(
-                    "{} (every search.* key at once; a later search.* key changes one of them)",
+                    "{} (fast: exact gradients, active set, early stop; 1.6–3.2× faster, may find other marginal families)",
                     names(&MethodSet::ALL.map(|m| m.name()))
                 ),
             ),
