@@ -396,6 +396,34 @@ fn a_wake_study_optimises_first_then_simulates_the_wake() {
     assert!(v["summary"]["optimisation"]["kind"].is_string());
 }
 
+/// Regression: a bad `source.KEY` of a wake study was reported under the key
+/// without its prefix (`--set mesh.points_per_variable=0 is out of range`),
+/// a key the user had not given.
+#[test]
+fn a_bad_wake_source_key_is_reported_as_the_sources() {
+    let h = home("wake-source-error");
+    for (set, needle) in [
+        (
+            "source.mesh.points_per_variable=0",
+            "1 ≤ mesh.points_per_variable ≤ 10",
+        ),
+        (
+            "source.search.method=quick",
+            "allowed: default, fast, previous",
+        ),
+    ] {
+        let out = wingbeat(&h, &["run", "wake-min-power-cruise", "--set", set]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{set}: {err}");
+        assert!(
+            err.contains("the optimisation source `min-power-cruise`")
+                && err.contains("source.KEY")
+                && err.contains(needle),
+            "{set}: {err}"
+        );
+    }
+}
+
 /// Regression: `show` and `export` of a directory that is not a session
 /// exit with code 2 (bad input and a missing session, docs/formats.md#exit-codes), as `run
 /// --resume` does; `show` used to exit with 1 for it.

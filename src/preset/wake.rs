@@ -104,7 +104,13 @@ pub fn build(
         spec.set(&o.key, &o.value)?;
     }
     if let WakeSource::Optimise { study, sets } = &spec.source {
-        super::study::build(study, None, sets)?;
+        super::study::build(study, None, sets).map_err(|e| match e {
+            BuildError::Set(source) => BuildError::Set(SetError::Source {
+                study: study.clone(),
+                source: Box::new(source),
+            }),
+            other => other,
+        })?;
     }
     Ok((spec, overrides))
 }

@@ -188,6 +188,15 @@ pub enum SetError {
         /// What is wrong in it.
         source: Box<SetError>,
     },
+    /// A `source.KEY` setting of a wake study's optimisation source,
+    /// which names the key without its `source.` prefix.
+    #[error("the optimisation source `{study}` (its keys are given as source.KEY): {source}")]
+    Source {
+        /// The optimisation study the wake starts from.
+        study: String,
+        /// What is wrong in its settings.
+        source: Box<SetError>,
+    },
 }
 
 /// `: ITEM` after `KEY=VALUE` when a list item, not the whole value, is out of range.
@@ -229,7 +238,8 @@ impl SetError {
             | SetError::Spec(_)
             | SetError::Inconsistent(_)
             | SetError::Contradiction { .. }
-            | SetError::Part { .. } => None,
+            | SetError::Part { .. }
+            | SetError::Source { .. } => None,
         }
     }
 
