@@ -126,6 +126,31 @@ fn bad_set_keys_and_values_exit_2_with_the_valid_keys() {
 }
 
 #[test]
+fn show_says_which_search_methods_a_run_used() {
+    let h = home("show-search");
+    for (sets, line) in [
+        (&[][..], "  search default\n"),
+        (
+            &["--set", "search.method=fast"][..],
+            "  search fast: search.derivatives=exact search.qp=active-set search.early_stop=true\n",
+        ),
+        (
+            &["--set", "search.polish=true"][..],
+            "  search default with search.polish=true\n",
+        ),
+    ] {
+        let v = json(&run_strings(
+            &h,
+            &args_with(&[&["--json"][..], sets].concat()),
+        ));
+        let id = v["session"].as_str().unwrap();
+        let shown = wingbeat(&h, &["show", id]);
+        let text = String::from_utf8_lossy(&shown.stdout);
+        assert!(text.contains(line), "{sets:?}: `{line}` not in\n{text}");
+    }
+}
+
+#[test]
 fn sessions_show_and_export_after_a_run() {
     let h = home("export");
     let v = json(&run_strings(&h, &args_with(&["--json"])));

@@ -3,8 +3,9 @@
 //! long `wingbeat --version`.
 
 use crate::preset::bird::{BirdRecord, BirdSource};
-use crate::preset::provenance::{Numerics, ProgramInfo, Provenance};
+use crate::preset::provenance::{Numerics, ProgramInfo, Provenance, ResolvedStudy};
 use crate::preset::source::PresetSource;
+use crate::study::method::SearchMethod;
 
 /// `wingbeat --version`: version, commit, target, kernel (`-V` prints
 /// the version alone).
@@ -50,6 +51,18 @@ fn bird_line(bird: &BirdRecord) -> String {
     line
 }
 
+/// The search methods of the optimisation the record ran (a wake study's
+/// source's), if it ran one.
+fn search_methods(resolved: &ResolvedStudy) -> Option<&SearchMethod> {
+    match resolved {
+        ResolvedStudy::Optimise { spec } => Some(&spec.search),
+        ResolvedStudy::Wake {
+            source: Some(spec), ..
+        } => Some(&spec.search),
+        _ => None,
+    }
+}
+
 fn numerics_line(n: &Numerics) -> String {
     let mut parts = Vec::new();
     if let Some(m) = n.model {
@@ -92,6 +105,9 @@ pub fn inputs_block(record: &Provenance) -> Vec<String> {
     let numerics = numerics_line(&inputs.numerics);
     if !numerics.is_empty() {
         lines.push(format!("  numerics {numerics}"));
+    }
+    if let Some(search) = search_methods(&inputs.resolved) {
+        lines.push(format!("  search {}", search.describe()));
     }
     let p = &record.program;
     lines.push(format!(

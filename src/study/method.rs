@@ -342,6 +342,41 @@ impl SearchMethod {
         ]
     }
 
+    /// Every method as its `--set` key and value (each key but
+    /// `search.method`, in [`SearchMethod::keys`]' order).
+    pub fn values(&self) -> [(&'static str, String); 8] {
+        [
+            ("search.derivatives", self.derivatives.name().into()),
+            ("search.qp", self.qp.name().into()),
+            ("search.early_stop", self.early_stop.to_string()),
+            ("search.refinement", self.refinement.name().into()),
+            ("search.polish", self.polish.to_string()),
+            ("search.warm_starts", self.warm_starts.name().into()),
+            ("search.fd_warm_start", self.fd_warm_start.to_string()),
+            ("search.kernel", self.kernel.name().into()),
+        ]
+    }
+
+    /// These methods in words, for `wingbeat show`: the named set they are
+    /// (`default`, `fast`, `previous`) or `default with` the keys that
+    /// differ, and for a set other than the defaults the keys where it
+    /// differs from them (`fast: search.derivatives=exact …`).
+    pub fn describe(&self) -> String {
+        let defaults = SearchMethod::default().values();
+        let differing: Vec<String> = self
+            .values()
+            .into_iter()
+            .zip(defaults)
+            .filter(|(mine, default)| mine != default)
+            .map(|((key, value), _)| format!("{key}={value}"))
+            .collect();
+        match (self.set_name(), differing.is_empty()) {
+            (_, true) => MethodSet::Default.name().into(),
+            (Some(set), false) => format!("{}: {}", set.name(), differing.join(" ")),
+            (None, false) => format!("default with {}", differing.join(" ")),
+        }
+    }
+
     /// Apply `search.NAME=VALUE`; `Ok(false)` if `key` is not a search key.
     pub fn set(&mut self, key: &str, value: &str) -> Result<bool, SetError> {
         match key {
@@ -419,6 +454,40 @@ mod tests {
         assert!(SearchMethod::check_order(&first).is_ok());
         let other = [("mesh.points_per_variable", "2"), (METHOD_SET_KEY, "fast")];
         assert!(SearchMethod::check_order(&other).is_ok());
+    }
+
+    #[test]
+    fn values_are_the_keys_and_set_back_to_the_same_methods() {
+        let keys = SearchMethod::keys();
+        for set in MethodSet::ALL {
+            let methods = set.methods();
+            let values = methods.values();
+            let names: Vec<&str> = values.iter().map(|(k, _)| *k).collect();
+            let listed: Vec<&str> = keys.iter().skip(1).map(|(k, _)| *k).collect();
+            assert_eq!(names, listed);
+            let mut other = if set == MethodSet::Previous {
+                SearchMethod::fast()
+            } else {
+                SearchMethod::previous()
+            };
+            for (key, value) in &values {
+                assert!(other.set(key, value).unwrap());
+            }
+            assert_eq!(other, methods, "{}", set.name());
+        }
+    }
+
+    #[test]
+    fn describe_names_the_set_and_what_differs_from_the_defaults() {
+        assert_eq!(SearchMethod::default().describe(), "default");
+        assert_eq!(
+            SearchMethod::fast().describe(),
+            "fast: search.derivatives=exact search.qp=active-set search.early_stop=true"
+        );
+        assert_eq!(
+            with(&[("search.polish", "true")]).describe(),
+            "default with search.polish=true"
+        );
     }
 
     #[test]
