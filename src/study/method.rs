@@ -9,7 +9,8 @@
 //! faster methods that find the same families everywhere they were checked
 //! at defaults; the faster methods are opt-in
 //! (`--set search.qp=active-set`, `search.early_stop=true`,
-//! `search.derivatives=exact`, `search.fd_warm_start=true`, ...), and
+//! `search.derivatives=exact`, `search.fd_warm_start=true`, ...; the
+//! fastest three at once with `search.method=fast`, a [`MethodSet`]), and
 //! [`SearchMethod::previous`] stays reachable for side-by-side checks.
 
 use serde::{Deserialize, Serialize};
