@@ -160,6 +160,20 @@ parse_by_name!(MethodSet, "search method set", name);
 /// The `--set` key that sets every search method at once.
 pub const METHOD_SET_KEY: &str = "search.method";
 
+/// The `--set` key of each method, written once here for
+/// [`SearchMethod::keys`], [`SearchMethod::values`] and
+/// [`SearchMethod::set`].
+mod method_key {
+    pub const DERIVATIVES: &str = "search.derivatives";
+    pub const QP: &str = "search.qp";
+    pub const EARLY_STOP: &str = "search.early_stop";
+    pub const REFINEMENT: &str = "search.refinement";
+    pub const POLISH: &str = "search.polish";
+    pub const WARM_STARTS: &str = "search.warm_starts";
+    pub const FD_WARM_START: &str = "search.fd_warm_start";
+    pub const KERNEL: &str = "search.kernel";
+}
+
 /// The methods of one study's search (`--set search.*`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct SearchMethod {
@@ -324,22 +338,22 @@ impl SearchMethod {
                 ),
             ),
             (
-                "search.derivatives",
+                method_key::DERIVATIVES,
                 names(&Derivatives::ALL.map(|d| d.name())),
             ),
-            ("search.qp", names(&QpMethod::ALL.map(|q| q.name()))),
-            ("search.early_stop", "true | false".into()),
+            (method_key::QP, names(&QpMethod::ALL.map(|q| q.name()))),
+            (method_key::EARLY_STOP, "true | false".into()),
             (
-                "search.refinement",
+                method_key::REFINEMENT,
                 names(&Refinement::ALL.map(|r| r.name())),
             ),
-            ("search.polish", "true | false".into()),
+            (method_key::POLISH, "true | false".into()),
             (
-                "search.warm_starts",
+                method_key::WARM_STARTS,
                 names(&WarmStarts::ALL.map(|w| w.name())),
             ),
-            ("search.fd_warm_start", "true | false".into()),
-            ("search.kernel", names(&Kernel::ALL.map(|k| k.name()))),
+            (method_key::FD_WARM_START, "true | false".into()),
+            (method_key::KERNEL, names(&Kernel::ALL.map(|k| k.name()))),
         ]
     }
 
@@ -347,14 +361,14 @@ impl SearchMethod {
     /// `search.method`, in [`SearchMethod::keys`]' order).
     pub fn values(&self) -> [(&'static str, String); 8] {
         [
-            ("search.derivatives", self.derivatives.name().into()),
-            ("search.qp", self.qp.name().into()),
-            ("search.early_stop", self.early_stop.to_string()),
-            ("search.refinement", self.refinement.name().into()),
-            ("search.polish", self.polish.to_string()),
-            ("search.warm_starts", self.warm_starts.name().into()),
-            ("search.fd_warm_start", self.fd_warm_start.to_string()),
-            ("search.kernel", self.kernel.name().into()),
+            (method_key::DERIVATIVES, self.derivatives.name().into()),
+            (method_key::QP, self.qp.name().into()),
+            (method_key::EARLY_STOP, self.early_stop.to_string()),
+            (method_key::REFINEMENT, self.refinement.name().into()),
+            (method_key::POLISH, self.polish.to_string()),
+            (method_key::WARM_STARTS, self.warm_starts.name().into()),
+            (method_key::FD_WARM_START, self.fd_warm_start.to_string()),
+            (method_key::KERNEL, self.kernel.name().into()),
         ]
     }
 
@@ -382,19 +396,19 @@ impl SearchMethod {
     pub fn set(&mut self, key: &str, value: &str) -> Result<bool, SetError> {
         match key {
             METHOD_SET_KEY => *self = by_name::<MethodSet>(key, value)?.methods(),
-            "search.derivatives" => self.derivatives = by_name(key, value)?,
-            "search.qp" => {
+            method_key::DERIVATIVES => self.derivatives = by_name(key, value)?,
+            method_key::QP => {
                 self.qp = QpMethod::ALL
                     .into_iter()
                     .find(|q| q.name() == value)
                     .ok_or_else(|| invalid(key, value, "give active-set or clarabel"))?
             }
-            "search.early_stop" => self.early_stop = parse_bool(key, value)?,
-            "search.polish" => self.polish = parse_bool(key, value)?,
-            "search.fd_warm_start" => self.fd_warm_start = parse_bool(key, value)?,
-            "search.refinement" => self.refinement = by_name(key, value)?,
-            "search.warm_starts" => self.warm_starts = by_name(key, value)?,
-            "search.kernel" => self.kernel = by_name(key, value)?,
+            method_key::EARLY_STOP => self.early_stop = parse_bool(key, value)?,
+            method_key::POLISH => self.polish = parse_bool(key, value)?,
+            method_key::FD_WARM_START => self.fd_warm_start = parse_bool(key, value)?,
+            method_key::REFINEMENT => self.refinement = by_name(key, value)?,
+            method_key::WARM_STARTS => self.warm_starts = by_name(key, value)?,
+            method_key::KERNEL => self.kernel = by_name(key, value)?,
             _ => return Ok(false),
         }
         Ok(true)
