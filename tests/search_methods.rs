@@ -8,7 +8,7 @@
 //! on the chapter-5 studies at reduced settings,
 //! and their results are bit-identical for any number of threads
 //! (docs/performance.md). The fast methods are not the defaults because at defaults
-//! they lose species-validation families (docs/performance.md, "Reduced
+//! they lose species-validation families (docs/performance-evidence.md, "Reduced
 //! settings").
 
 use std::sync::atomic::AtomicBool;
@@ -195,7 +195,7 @@ fn the_default_and_the_fast_search_are_bit_identical_for_one_and_two_threads() {
 /// families and minima as central differences throughout (the default),
 /// both after the exact search, on these studies and settings; it does
 /// not everywhere (extension-constrained, acceleration at −0.5 g:
-/// docs/performance.md "The refinement").
+/// docs/performance-evidence.md "The refinement").
 #[test]
 fn exact_then_central_refinement_finds_the_same_minima_as_central_differences() {
     let mut wrong = Vec::new();
@@ -222,7 +222,7 @@ fn exact_then_central_refinement_finds_the_same_minima_as_central_differences() 
 /// from the same start, so where those fail at the final resolution too
 /// the solutions and families are the same, bit for bit; only the rejected
 /// end points differ. Acceleration at ±0.5 g, where minima of other
-/// accelerations end `QpFailed` (docs/performance.md "The warm starts").
+/// accelerations end `QpFailed` (docs/performance-evidence.md "The warm starts").
 #[test]
 fn screened_warm_starts_find_the_same_solutions_as_final_resolution_warm_starts() {
     let sets = &["speeds=4,12", "axes.acceleration_ms2=-4.905,0,4.905"];

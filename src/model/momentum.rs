@@ -32,7 +32,8 @@ pub enum MomentumMethod {
     /// the first step is Newton's on `r(v) = G(v) − v`; Broyden's updates
     /// carry the Jacobian on ([`solve_from`]). One pass fewer at Table 4
     /// (4 against 5), but summing `∂F̄1/∂v` costs about one and a half
-    /// passes, so an evaluation is not yet cheaper (docs/performance.md):
+    /// passes, so an evaluation is not yet cheaper (docs/performance-evidence.md,
+    /// "The momentum iteration"):
     /// not the default.
     Newton,
 }
@@ -235,7 +236,8 @@ pub fn solve_from(
 }
 
 /// The iteration from where another one ended, at a nearby problem (the
-/// perturbed points of a finite-difference gradient, docs/performance.md):
+/// perturbed points of a finite-difference gradient,
+/// docs/performance-evidence.md, "Finite-difference neighbours"):
 /// the first pass at `start.v`, then Broyden's method from
 /// `start.jacobian` (from `−I` if that is not finite). Near the fixed point
 /// it was taken at, the first step is nearly Newton's, so the iteration

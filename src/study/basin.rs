@@ -28,7 +28,7 @@ use super::multistart::{max_distance, RunOutcome};
 /// reduced-settings climb keeps every family, and min-power-cruise,
 /// cruise-speed-sweep and climb at defaults give the same results, for
 /// 5 % (min-power-cruise) and 4 % (the sweep) more search evaluations
-/// than at 0.01 (docs/performance.md, "Reduced settings").
+/// than at 0.01 (docs/performance-evidence.md, "Reduced settings").
 pub const BASIN_RADIUS: f64 = 0.003;
 
 /// Distance from a bound (scaled units) within which a variable counts as on it.

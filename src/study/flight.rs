@@ -246,7 +246,8 @@ impl<'a> FlightProblem<'a> {
     /// This problem with the perturbed points of its finite-difference
     /// gradients started from where the base point's momentum iteration
     /// ended (`true`, opt-in: [`Problem::evaluate_near`],
-    /// docs/performance.md) or from the balance guess like every other
+    /// docs/performance-evidence.md, "Finite-difference neighbours") or from
+    /// the balance guess like every other
     /// evaluation (`false`, the default).
     pub fn with_fd_warm_start(mut self, warm: bool) -> Self {
         self.fd_warm_start = warm;

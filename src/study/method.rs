@@ -199,7 +199,8 @@ pub struct SearchMethod {
     /// Start the momentum iteration of each finite-difference perturbed
     /// point from where its base point's ended
     /// ([`crate::model::momentum::solve_near`]) instead of from the
-    /// balance guess. Opt-in (docs/performance.md): at reduced settings it
+    /// balance guess. Opt-in (docs/performance-evidence.md, "Finite-difference
+    /// neighbours"): at reduced settings it
     /// loses downstroke-ratio solutions the previous method finds; a stored
     /// spec without it started every evaluation from the balance guess.
     #[serde(default)]
@@ -226,7 +227,7 @@ impl Default for SearchMethod {
     ///   starts end `StepTooSmall` on the far side of a kink under the
     ///   active set, and the common wood pigeon's third, a start that
     ///   joins the basin of a neighbour whose refinement slides away;
-    ///   docs/performance.md "Reduced settings"), although they find the same
+    ///   docs/performance-evidence.md "Reduced settings"), although they find the same
     ///   answers on min-power-cruise, cruise-speed-sweep and climb;
     /// * exact derivatives in the search give a climb global minimum
     ///   1.2e-5 higher, 1.8e-3 (scaled) away, at 8 m/s and 15° descent,
@@ -243,7 +244,7 @@ impl Default for SearchMethod {
     ///   1e-14 and both reference minima have the lift short within the
     ///   balance tolerance; polished, the kernels agree to 5e-14 at the
     ///   climb point, and at the acceleration point neither finds that
-    ///   (marginal) family (docs/performance.md, "Against the code the
+    ///   (marginal) family (docs/performance-evidence.md, "Against the code the
     ///   issue measured");
     /// * polishing moves today's powers up by up to 2.6e-5 (today's
     ///   refinements end with the lift short within the balance tolerance)
@@ -287,7 +288,7 @@ impl SearchMethod {
     /// [`SearchMethod::default`]. At defaults it is 1.6–2.7× faster on
     /// whole studies (3.2× on min-power-cruise) and finds the same families
     /// on most, but other marginal families at a few points of four studies
-    /// (docs/performance.md, "The fastest opt-in search at defaults on the
+    /// (docs/performance-evidence.md, "The fastest opt-in search at defaults on the
     /// other studies").
     pub fn fast() -> Self {
         SearchMethod {

@@ -72,7 +72,7 @@ impl SearchSettings {
 /// stops at the first iterate within its tolerances, which in a flat valley
 /// of the power is wherever its start lands, and with the balance anywhere
 /// within 1e-5 m g, which moves the power by up to ~3e-5 relative
-/// (docs/performance.md "Polishing").
+/// (docs/performance-evidence.md "Polishing").
 pub const REFINEMENT_POLISH: Polish = Polish {
     tol_optimality: 1e-3,
     tol_feasibility: 1e-8,
@@ -154,7 +154,8 @@ pub(super) const CERTIFY_ITERATIONS: usize = 10;
 /// while central differences straddle the kink: the downstroke-ratio
 /// study's "T_d free" minimum at 12 m/s lies on the kink at T_d = 0.5
 /// (every start of the exact search ends there with residuals 0.35–0.44;
-/// central differences give 0.015, docs/performance.md). Runs with finite
+/// central differences give 0.015, docs/performance-evidence.md, "Kinks").
+/// Runs with finite
 /// differences are returned unchanged.
 fn certified(problem: &FlightProblem, settings: &SqpSettings, r: SqpResult) -> SqpResult {
     let stopped_short = matches!(

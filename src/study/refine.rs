@@ -1,5 +1,5 @@
 //! The final refinement at full resolution (`search.refinement`,
-//! docs/performance.md "The refinement").
+//! docs/performance-evidence.md "The refinement").
 //!
 //! The refinement re-converges each distinct search end point (and each warm
 //! start) at the final resolution. With central differences every gradient
@@ -7,7 +7,7 @@
 //! (`WingModel::evaluate_with_gradient`) costs one pass. But the minima
 //! often lie on kinks of the `|·|` terms of the power (eqs 22–25), where the
 //! exact gradient is one side's and cannot show stationarity, while central
-//! differences straddle the kink (docs/performance.md "Kinks"). So
+//! differences straddle the kink (docs/performance-evidence.md "Kinks"). So
 //! [`Refinement::ExactThenCentral`] takes the SQP with exact gradients as
 //! far as it goes and then hands its end point to the SQP with central
 //! differences, whose verdict (converged, stationary or neither) is the
@@ -19,7 +19,7 @@
 //! although it would from where central differences alone arrive
 //! (extension-constrained's "E = 1" point at 20 m/s ends `StepTooSmall` at
 //! KKT 0.164 instead of converged at 0.009, and acceleration at 4 m/s,
-//! −0.5 g loses its global family; docs/performance.md "The refinement").
+//! −0.5 g loses its global family; docs/performance-evidence.md "The refinement").
 //!
 //! With `search.polish` the refinement's settings carry a
 //! [`crate::optimise::Polish`] (`multistart::REFINEMENT_POLISH`): the

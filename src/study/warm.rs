@@ -3,7 +3,7 @@
 //! same speed in the other groups, when they optimise the same variables
 //! ([`is_donor`]); minima a point already has are not run again.
 //!
-//! How the warm starts run is `search.warm_starts` (docs/performance.md,
+//! How the warm starts run is `search.warm_starts` (docs/performance-evidence.md,
 //! "The warm starts"):
 //!
 //! * [`WarmStarts::Final`], the method before: every warm start is an SQP
@@ -17,7 +17,7 @@
 //!   cost: there many warm starts are minima of another acceleration at
 //!   the same speed, whose runs at the final resolution take 60–100
 //!   iterations to end `QpFailed` (80 % of the warm starts' evaluations at
-//!   defaults). Measured (docs/performance.md, "The warm starts"): a warm
+//!   defaults). Measured (docs/performance-evidence.md, "The warm starts"): a warm
 //!   start ends `QpFailed` at the search resolution exactly when it does at
 //!   the final one, after about as many iterations, and the search
 //!   resolution's evaluations are about 25× cheaper. Screening by
