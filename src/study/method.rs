@@ -286,10 +286,12 @@ impl SearchMethod {
     /// The fastest search measured, opt-in: exact derivatives in the
     /// search, the active-set QP and early stopping, the rest as
     /// [`SearchMethod::default`]. At defaults it is 1.6–2.7× faster on
-    /// whole studies (3.2× on min-power-cruise) and finds the same families
-    /// on most, but other marginal families at a few points of four studies
-    /// (docs/performance-evidence.md, "The fastest opt-in search at defaults on the
-    /// other studies").
+    /// whole studies (3.2× on min-power-cruise; not faster on acceleration,
+    /// whose refinement and warm starts it does not change) and finds the
+    /// same families on most, but other marginal families at a few points
+    /// of several studies (docs/performance-evidence.md, "The fastest
+    /// opt-in search at defaults on the other studies" and "The fast search
+    /// on acceleration").
     pub fn fast() -> Self {
         SearchMethod {
             derivatives: Derivatives::Exact,
@@ -334,7 +336,7 @@ impl SearchMethod {
             (
                 METHOD_SET_KEY,
                 format!(
-                    "{} (fast: exact gradients, active set, early stop; 1.6–3.2× faster, may find other marginal families)",
+                    "{} (fast: exact gradients, active set, early stop; 1.6–3.2× faster on most studies, may find other marginal families)",
                     names(&MethodSet::ALL.map(|m| m.name()))
                 ),
             ),
