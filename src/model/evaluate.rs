@@ -21,25 +21,38 @@
 //! divisions and about ninety flops with the previous one ([`kernel`],
 //! [`Kernel::Reference`]). Scratch memory lives in a [`Workspace`]. The
 //! exact gradient is `model/gradient.rs`.
+//!
+//! This file holds the model and the evaluation's outline; its parts are
+//! the momentum iteration of step 4 (`model/evaluate/iteration.rs`), the
+//! reference blade-element pass and what every pass shares
+//! (`model/evaluate/blade_pass.rs`), and the loads of the converged state
+//! (`model/evaluate/loads.rs`).
 
 use nalgebra::Matrix3;
 
-use super::beat::{self, Beat, GroupField, Mat};
+use super::beat::{self, Mat};
 use super::bird::Bird;
 use super::dynamics::HistoryContext;
 use super::error::RangeError;
 use super::fast_pass::Kernel;
 use super::kernel;
 use super::kinematics::{FlightCondition, Kinematics};
-use super::momentum::{
-    disk_area_m2, induced_velocity, momentum_map_jacobian, solve_fixed_point, solve_from,
-    solve_near, Convergence, FirstPass, MomentumMethod, MomentumStart,
-};
+use super::momentum::{disk_area_m2, MomentumMethod, MomentumStart};
 use super::planform::Elements;
 use super::result::Evaluation;
 use super::section::SectionModel;
 use super::variant::{Resolution, Variant};
-use super::workspace::{with_thread_workspace, Loads, Workspace};
+use super::workspace::{with_thread_workspace, Workspace};
+
+mod blade_pass;
+mod iteration;
+mod loads;
+
+pub(super) use blade_pass::PassBody;
+#[cfg(test)] // fast_pass's tests run both kernels' passes
+pub(super) use blade_pass::ReferencePass;
+use iteration::{trivially_converged, MomentumProblem};
+pub(super) use loads::ElementRecord;
 
 /// Tolerance of the blade-element ↔ momentum iteration, `|Δv_i|` (m/s).
 pub const MOMENTUM_TOLERANCE_MS: f64 = 1e-9;
@@ -89,26 +102,6 @@ pub(super) fn to_array(m: &Matrix3<f64>) -> Mat {
         [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
         [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
     ]
-}
-
-/// What the momentum iteration of one evaluation solves for: the wingbeat
-/// and condition (whose beat is in the workspace), the physics, the disk
-/// area and the tolerance `|Δv_i|` (m/s).
-#[derive(Clone, Copy)]
-struct MomentumProblem<'a> {
-    kinematics: &'a Kinematics,
-    condition: &'a FlightCondition,
-    variant: Variant,
-    disk_area: f64,
-    tolerance: f64,
-}
-
-/// Per element and time point `[n * N_j + j]`, recorded for the histories.
-pub(super) struct ElementRecord {
-    /// Angle of attack α (rad).
-    pub(super) alpha_rad: Vec<f64>,
-    /// Local speed |u4| (m/s).
-    pub(super) speed_ms: Vec<f64>,
 }
 
 impl WingModel {
@@ -188,11 +181,11 @@ impl WingModel {
 
     /// [`evaluate`](Self::evaluate) with the momentum iteration started
     /// from `start`, where the iteration of a nearby evaluation ended
-    /// ([`solve_near`]; `None`: from the balance guess, as `evaluate`), and
-    /// where this one's ended, to start the next from. The optimiser's
-    /// finite-difference gradients start each perturbed point from its base
-    /// point's end: two or three passes instead of six to nine, the same
-    /// fixed point within the tolerance.
+    /// ([`solve_near`](super::momentum::solve_near); `None`: from the
+    /// balance guess, as `evaluate`), and where this one's ended, to start
+    /// the next from. The optimiser's finite-difference gradients start each
+    /// perturbed point from its base point's end: two or three passes
+    /// instead of six to nine, the same fixed point within the tolerance.
     pub fn evaluate_from(
         &self,
         kinematics: &Kinematics,
@@ -294,370 +287,5 @@ impl WingModel {
             eval.histories = Some(self.histories(&context, ws, alpha));
         }
         Ok((eval, end))
-    }
-
-    /// The blade-element ↔ momentum iteration (Fig 17) of `problem`, from
-    /// `start` if given ([`solve_near`]), otherwise from the balance guess
-    /// by [`Self::momentum`]'s method.
-    fn solve_momentum(
-        &self,
-        ws: &mut Workspace,
-        problem: &MomentumProblem,
-        start: Option<&MomentumStart>,
-    ) -> (MomentumStart, Convergence) {
-        let MomentumProblem {
-            kinematics,
-            condition,
-            variant,
-            disk_area,
-            tolerance,
-        } = *problem;
-        let gamma = kinematics.stroke_plane_deg.to_radians();
-        let speed = condition.speed_ms;
-        let freestream1 = [speed * gamma.cos(), speed * gamma.sin()]; // R_γ V∞ x̂0
-        let rho = self.bird.air_density_kg_m3;
-        // Both wings: x1 and z1 double, y1 cancels.
-        let momentum = |f1: [f64; 2]| {
-            induced_velocity([2.0 * f1[0], 2.0 * f1[1]], freestream1, rho, disk_area)
-        };
-        let max = MAX_MOMENTUM_PASSES;
-        if let Some(start) = start {
-            return match self.kernel {
-                Kernel::Reference => solve_near(start, tolerance, max, |v| {
-                    momentum(self.blade_pass(ws, v, variant))
-                }),
-                Kernel::Fast => solve_near(start, tolerance, max, |v| {
-                    momentum(self.fast_pass(ws, v, variant))
-                }),
-            };
-        }
-        // Start from the induced velocity the balance force would induce: the
-        // optimiser evaluates near balance, where this is within a few per
-        // cent of the answer; elsewhere it is as good a start as zero.
-        let guess = self.balance_guess(kinematics, condition, freestream1, disk_area);
-        match (self.kernel, self.momentum) {
-            (Kernel::Reference, _) => solve_fixed_point(guess, tolerance, max, |v| {
-                momentum(self.blade_pass(ws, v, variant))
-            }),
-            (Kernel::Fast, MomentumMethod::Broyden) => {
-                solve_fixed_point(guess, tolerance, max, |v| {
-                    momentum(self.fast_pass(ws, v, variant))
-                })
-            }
-            (Kernel::Fast, MomentumMethod::Newton) => {
-                let (force, force_jacobian) = self.newton_pass(ws, guess, variant);
-                let g = momentum(force);
-                let both_wings = force_jacobian.map(|d| 2.0 * d);
-                let first = FirstPass {
-                    v: guess,
-                    g,
-                    jacobian: momentum_map_jacobian(g, both_wings, freestream1, rho, disk_area),
-                };
-                solve_from(first, tolerance, max, |v| {
-                    momentum(self.fast_pass(ws, v, variant))
-                })
-            }
-        }
-    }
-
-    /// Momentum-theory induced velocity for the force the bird balance requires.
-    fn balance_guess(
-        &self,
-        kin: &Kinematics,
-        cond: &FlightCondition,
-        freestream1: [f64; 2],
-        disk_area: f64,
-    ) -> [f64; 2] {
-        let bird = &self.bird;
-        let speed = cond.speed_ms;
-        let beta = cond.descent_deg.to_radians();
-        let m = bird.body_mass_kg;
-        let g = bird.gravity_m_s2;
-        let drag = 0.5
-            * bird.air_density_kg_m3
-            * speed
-            * speed
-            * bird.body_frontal_area_m2
-            * bird.body_drag_coefficient;
-        let fx0 = drag + m * cond.acceleration_ms2 - m * g * beta.sin();
-        let fz0 = m * g * beta.cos();
-        let (sg, cg) = kin.stroke_plane_deg.to_radians().sin_cos();
-        // F1 = R_γ F0 (x and z rows).
-        let f1 = [cg * fx0 - sg * fz0, sg * fx0 + cg * fz0];
-        induced_velocity(f1, freestream1, bird.air_density_kg_m3, disk_area)
-    }
-
-    /// Whether element `j` is on the hand, and its lever `λ` (`r` on the arm,
-    /// `r − w` on the hand).
-    #[inline(always)]
-    pub(super) fn lever(&self, j: usize) -> (bool, f64) {
-        let hand = self.elements.is_hand(j);
-        let r = self.elements.span_m[j];
-        (hand, if hand { r - self.elements.wrist_m } else { r })
-    }
-
-    /// Set the groups' velocity at zero lever to `offset + M v`, with `M`
-    /// the stroke-plane → blade rotation and `v = (v_x1, 0, v_z1)` (eqs 43–44).
-    #[inline(always)]
-    pub(super) fn set_induced_velocity(ws: &mut Workspace, v: [f64; 2]) {
-        let n_t = ws.beat.len();
-        for (g, field) in ws.groups.iter_mut().enumerate() {
-            let m = &ws.beat.to_blade[g];
-            for axis in 0..3 {
-                let (m0, m2) = (&m.entry(axis, 0)[..n_t], &m.entry(axis, 2)[..n_t]);
-                let offset = &field.offset[axis][..n_t];
-                let velocity = &mut field.velocity[axis][..n_t];
-                for n in 0..n_t {
-                    velocity[n] = offset[n] + (m0[n] * v[0] + m2[n] * v[1]);
-                }
-            }
-        }
-    }
-
-    /// Step 4: one blade-element pass at induced velocity `v = (v_x1, v_z1)`.
-    ///
-    /// Fills the group sums and the per-time-point force on one wing in
-    /// stroke-plane axes, and returns the mean force on one wing in
-    /// stroke-plane axes, `(F̄x1, F̄z1)`.
-    ///
-    /// Within a group (arm or hand) every element shares the rotation matrices
-    /// at a time point, so the element loop only accumulates `Σ F_x4`, `Σ F_z4`,
-    /// `Σ λ F_x4` and `Σ λ F_z4` (`λ = r` on the arm, `r − w` on the hand); the
-    /// force in stroke-plane axes (eq 49) follows per time point from those
-    /// sums, and the torque `Σ p2 × F2` (eq 48) and spanwise force once the
-    /// iteration has converged ([`finish_loads`](Self::finish_loads)).
-    fn blade_pass(&self, ws: &mut Workspace, v: [f64; 2], variant: Variant) -> [f64; 2] {
-        self.vectorised_pass::<ReferencePass>(ws, v, variant)
-    }
-
-    /// Run pass `B` at induced velocity `v` in both builds of
-    /// [`kernel::dispatch`].
-    pub(super) fn vectorised_pass<B: PassBody>(
-        &self,
-        ws: &mut Workspace,
-        v: [f64; 2],
-        variant: Variant,
-    ) -> [f64; 2] {
-        struct Pass<'a, B> {
-            model: &'a WingModel,
-            ws: &'a mut Workspace,
-            v: [f64; 2],
-            variant: Variant,
-            body: std::marker::PhantomData<B>,
-        }
-        impl<B: PassBody> kernel::Vectorised for Pass<'_, B> {
-            type Output = [f64; 2];
-            #[inline(always)]
-            fn run(self) -> [f64; 2] {
-                B::run(self.model, self.ws, self.v, self.variant)
-            }
-        }
-        kernel::dispatch(Pass {
-            model: self,
-            ws,
-            v,
-            variant,
-            body: std::marker::PhantomData::<B>,
-        })
-    }
-
-    /// [`blade_pass`](Self::blade_pass), inlined into both builds of
-    /// [`kernel::dispatch`].
-    #[inline(always)]
-    fn blade_pass_body(&self, ws: &mut Workspace, v: [f64; 2], variant: Variant) -> [f64; 2] {
-        let n_j = self.elements.len();
-        let added_mass = variant.has_added_mass();
-        Self::set_induced_velocity(ws, v);
-        let Workspace {
-            beat,
-            groups,
-            element_loads,
-            loads,
-            ..
-        } = ws;
-        // A group without elements (hand ratio 0 or 1) has zero loads; the
-        // first element of a group sets its sums.
-        let arm_count = self.elements.arm_count;
-        for (field, empty) in groups.iter_mut().zip([arm_count == 0, arm_count == n_j]) {
-            if empty {
-                field.sums.iter_mut().for_each(|s| s.fill(0.0));
-            }
-        }
-        let section = self.section.abc();
-        let half_inv_dt = if beat.dt > 0.0 { 0.5 / beat.dt } else { 0.0 };
-        for j in 0..n_j {
-            let (hand, lever) = self.lever(j);
-            let GroupField {
-                velocity,
-                per_lever,
-                sums,
-                ..
-            } = &mut groups[usize::from(hand)];
-            let [fx, fz, rfx, rfz] = sums;
-            kernel::accumulate_body(
-                &kernel::ElementConstants {
-                    chord_m: self.elements.chord_m[j],
-                    lever_m: lever,
-                    air_density: self.bird.air_density_kg_m3,
-                    half_inv_dt,
-                    added_mass,
-                    section,
-                },
-                &kernel::GroupVelocity {
-                    offset: [&velocity[0], &velocity[1], &velocity[2]],
-                    per_lever: [&per_lever[0], &per_lever[1], &per_lever[2]],
-                    area_per_chord: &beat.area_per_chord,
-                },
-                &mut kernel::GroupSums {
-                    fx,
-                    fz,
-                    rfx,
-                    rfz,
-                    first: j == 0 || j == arm_count,
-                },
-                element_loads,
-            );
-        }
-        Self::stroke_plane_force(beat, groups, loads)
-    }
-
-    /// The per-time-point force on one wing in stroke-plane axes from the
-    /// group sums (eq 49), into `loads.force1`, and its mean `(F̄x1, F̄z1)`.
-    #[inline(always)]
-    pub(super) fn stroke_plane_force(
-        beat: &Beat,
-        groups: &[GroupField; 2],
-        loads: &mut Loads,
-    ) -> [f64; 2] {
-        let n_t = beat.len();
-        // Stroke-plane axes: F1 = (R_σ R_θ R_φ)ᵀ F4 with F4 = (fx, 0, fz), both groups.
-        let [arm, hand] = groups;
-        let (a_fx, a_fz) = (&arm.sums[0][..n_t], &arm.sums[1][..n_t]);
-        let (h_fx, h_fz) = (&hand.sums[0][..n_t], &hand.sums[1][..n_t]);
-        for (axis, force) in loads.force1.iter_mut().enumerate() {
-            let (ma, mh) = (&beat.to_blade[0], &beat.to_blade[1]);
-            let (a0, a2) = (&ma.entry(0, axis)[..n_t], &ma.entry(2, axis)[..n_t]);
-            let (h0, h2) = (&mh.entry(0, axis)[..n_t], &mh.entry(2, axis)[..n_t]);
-            let force = &mut force[..n_t];
-            for n in 0..n_t {
-                force[n] =
-                    (a_fx[n] * a0[n] + a_fz[n] * a2[n]) + (h_fx[n] * h0[n] + h_fz[n] * h2[n]);
-            }
-        }
-        // Means of x1 and z1 (two independent running sums in one loop).
-        let (fx1, fz1) = (&loads.force1[0][..n_t], &loads.force1[2][..n_t]);
-        let (mut sx, mut sz) = (0.0, 0.0);
-        for n in 0..n_t {
-            sx += fx1[n];
-            sz += fz1[n];
-        }
-        [sx / n_t as f64, sz / n_t as f64]
-    }
-
-    /// Per-time-point torque about x2 (eq 48) and spanwise force from the
-    /// group sums of the last pass (zero without aerodynamics).
-    fn finish_loads(&self, ws: &mut Workspace, aerodynamics: bool) {
-        let n_t = ws.beat.len();
-        let Workspace {
-            beat,
-            groups,
-            loads,
-            ..
-        } = ws;
-        for v in [&mut loads.torque, &mut loads.force_y2] {
-            v.resize(n_t, 0.0);
-        }
-        if !aerodynamics {
-            for v in loads
-                .force1
-                .iter_mut()
-                .chain([&mut loads.torque, &mut loads.force_y2])
-            {
-                v.fill(0.0);
-            }
-            return;
-        }
-        // Group by group over the time points (loops that vectorise), the
-        // same operations per time point as a sum starting from 0.
-        let wrist = self.elements.wrist_m;
-        let (torque, force_y2) = (&mut loads.torque[..n_t], &mut loads.force_y2[..n_t]);
-        let e = &beat.extension[..n_t];
-        for (g, field) in groups.iter().enumerate() {
-            let [sfx, sfz, srfx, srfz] = field.sums.each_ref().map(|s| &s[..n_t]);
-            // Elevation axes: F2 = Nᵀ F4, N = R_θ (arm) or R_σ R_θ (hand).
-            let b = |row: usize, col: usize| &beat.elevation_to_blade[g].entry(row, col)[..n_t];
-            let (b01, b21, b02, b22) = (b(0, 1), b(2, 1), b(0, 2), b(2, 2));
-            if g == 0 {
-                // Arm: p2 = (0, e r, 0).
-                for n in 0..n_t {
-                    force_y2[n] = 0.0 + (sfx[n] * b01[n] + sfz[n] * b21[n]);
-                    torque[n] = 0.0 + e[n] * (srfx[n] * b02[n] + srfz[n] * b22[n]);
-                }
-                continue;
-            }
-            // Hand: p2 = (z3 sin θ, y3, z3 cos θ), y3 = e(λ cos σ + w), z3 = e λ sin σ.
-            let (cs, ss) = (&beat.cos_sigma[..n_t], &beat.sin_sigma[..n_t]);
-            let ct = &beat.cos_pronation[..n_t];
-            for n in 0..n_t {
-                force_y2[n] += sfx[n] * b01[n] + sfz[n] * b21[n];
-                let r_f2z = srfx[n] * b02[n] + srfz[n] * b22[n];
-                let f2z = sfx[n] * b02[n] + sfz[n] * b22[n];
-                let r_f2y = srfx[n] * b01[n] + srfz[n] * b21[n];
-                torque[n] +=
-                    e[n] * cs[n] * r_f2z + e[n] * wrist * f2z - ct[n] * e[n] * ss[n] * r_f2y;
-            }
-        }
-    }
-
-    /// Angle of attack (eq 46) and local speed of every element at induced
-    /// velocity `v`, for the histories.
-    fn record_elements(&self, ws: &mut Workspace, v: [f64; 2], variant: Variant) -> ElementRecord {
-        let n_t = ws.beat.len();
-        let n_j = self.elements.len();
-        let mut record = ElementRecord {
-            alpha_rad: vec![0.0; n_t * n_j],
-            speed_ms: vec![0.0; n_t * n_j],
-        };
-        if !variant.has_aerodynamics() {
-            return record;
-        }
-        Self::set_induced_velocity(ws, v);
-        for j in 0..n_j {
-            let (hand, lever) = self.lever(j);
-            let field = &ws.groups[usize::from(hand)];
-            for n in 0..n_t {
-                let [ux, uy, uz] =
-                    [0, 1, 2].map(|a| field.velocity[a][n] + lever * field.per_lever[a][n]);
-                record.alpha_rad[n * n_j + j] = f64::atan2(-uz, ux);
-                record.speed_ms[n * n_j + j] = (ux * ux + uy * uy + uz * uz).sqrt();
-            }
-        }
-        record
-    }
-}
-
-/// A blade-element pass: group sums and `loads.force1` at induced velocity
-/// `v`, returning `(F̄x1, F̄z1)`; `run` must be `#[inline(always)]` (see
-/// [`kernel::Vectorised`]).
-pub(super) trait PassBody {
-    /// Run the pass.
-    fn run(model: &WingModel, ws: &mut Workspace, v: [f64; 2], variant: Variant) -> [f64; 2];
-}
-
-/// [`WingModel::blade_pass_body`].
-pub(super) struct ReferencePass;
-
-impl PassBody for ReferencePass {
-    #[inline(always)]
-    fn run(model: &WingModel, ws: &mut Workspace, v: [f64; 2], variant: Variant) -> [f64; 2] {
-        model.blade_pass_body(ws, v, variant)
-    }
-}
-
-fn trivially_converged() -> Convergence {
-    Convergence {
-        converged: true,
-        passes: 1,
-        residual_ms: 0.0,
     }
 }
