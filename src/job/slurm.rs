@@ -19,16 +19,30 @@
 //! file names, sbatch's pattern character). `--setup` lines are the user's
 //! own shell (`module load rust`) and are written verbatim, one line each,
 //! before wingbeat runs in both scripts.
+//!
+//! This file holds the request, its plan and where the plan puts the
+//! sessions, scripts and logs; the checks are `job/slurm/check.rs`, the
+//! quoting `job/slurm/quote.rs`, the scripts `job/slurm/script.rs` and
+//! submitting them `job/slurm/submit.rs`.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 pub use super::error::SlurmError;
 use super::error::{JobError, Result};
-use crate::session::{self, names, write_atomic};
+use crate::session::{self, names};
 use crate::study::run::search_units;
 use crate::study::shard::MAX_SHARDS;
 use crate::study::AnyStudy;
+
+mod check;
+mod quote;
+mod script;
+mod submit;
+
+pub use check::{check_line, check_time};
+use check::{check_mem, check_partition, check_sbatch_arg};
+pub use quote::{sbatch_quote, sh_quote};
+pub use submit::parse_job_id;
 
 /// What `wingbeat slurm` is asked for.
 #[derive(Debug, Clone, Default)]
@@ -63,78 +77,10 @@ pub struct SlurmRequest {
     pub setup: Vec<String>,
 }
 
-/// Refuses a value for a script that holds a control character (a
-/// newline, a tab, an escape): it could end the line it is written on.
-pub fn check_line(what: &str, value: &str) -> std::result::Result<(), SlurmError> {
-    if value.chars().any(char::is_control) {
-        return Err(SlurmError::ControlCharacter {
-            what: what.to_string(),
-            value: value.escape_debug().to_string(),
-        });
-    }
-    Ok(())
-}
-
-/// Checks `--mem`: a whole number with an optional unit K, M, G or T.
-fn check_mem(text: &str) -> std::result::Result<(), SlurmError> {
-    let digits = text.trim_end_matches(['K', 'M', 'G', 'T', 'k', 'm', 'g', 't']);
-    let unit_len = text.len() - digits.len();
-    let ok = !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()) && unit_len <= 1;
-    if ok {
-        Ok(())
-    } else {
-        Err(SlurmError::Mem(text.to_string()))
-    }
-}
-
-/// Checks an `--sbatch-arg`: one option (`--gres=gpu:1`, `-C x`), on one line.
-fn check_sbatch_arg(arg: &str) -> std::result::Result<(), SlurmError> {
-    check_line("--sbatch-arg", arg)?;
-    if !arg.starts_with('-') {
-        return Err(SlurmError::SbatchArg(arg.to_string()));
-    }
-    Ok(())
-}
-
 /// The most shards a search of `units` search units splits into: one unit
 /// each, and at most [`MAX_SHARDS`].
 pub fn most_shards(units: usize) -> usize {
     units.min(MAX_SHARDS)
-}
-
-/// Checks a SLURM time limit: `HH:MM:SS` or `D-HH:MM:SS`, minutes and seconds 00–59.
-pub fn check_time(text: &str) -> std::result::Result<(), SlurmError> {
-    let bad = || SlurmError::Time(text.to_string());
-    let (days, hms) = match text.split_once('-') {
-        Some((d, rest)) => (Some(d), rest),
-        None => (None, text),
-    };
-    let number = |s: &str, max: u32, width: std::ops::RangeInclusive<usize>| {
-        width.contains(&s.len())
-            && s.bytes().all(|b| b.is_ascii_digit())
-            && s.parse::<u32>().is_ok_and(|v| v <= max)
-    };
-    if days.is_some_and(|d| !number(d, 365, 1..=3)) {
-        return Err(bad());
-    }
-    let parts: Vec<&str> = hms.split(':').collect();
-    match parts.as_slice() {
-        [h, m, s] if number(h, 999, 1..=3) && number(m, 59, 2..=2) && number(s, 59, 2..=2) => {
-            Ok(())
-        }
-        _ => Err(bad()),
-    }
-}
-
-fn check_partition(p: &str) -> std::result::Result<(), SlurmError> {
-    let ok = !p.is_empty()
-        && p.bytes()
-            .all(|b| b.is_ascii_alphanumeric() || matches!(b, b'_' | b'-' | b'.' | b','));
-    if ok {
-        Ok(())
-    } else {
-        Err(SlurmError::Partition(p.to_string()))
-    }
 }
 
 /// A study file or bird file given by a relative path must still be found
@@ -260,34 +206,6 @@ impl SlurmRequest {
             base: session::fresh_session_id(&spec.name),
         })
     }
-}
-
-impl SlurmRequest {
-    /// Every value given for the scripts is one line.
-    fn check_lines(&self) -> std::result::Result<(), SlurmError> {
-        let named = [
-            ("--study", Some(&self.study)),
-            ("--bird", self.bird.as_ref()),
-            ("--partition", self.partition.as_ref()),
-            ("--time", self.time.as_ref()),
-            ("--account", self.account.as_ref()),
-            ("--qos", self.qos.as_ref()),
-            ("--mem", self.mem.as_ref()),
-            ("--constraint", self.constraint.as_ref()),
-        ];
-        for (what, value) in named {
-            if let Some(v) = value {
-                check_line(what, v)?;
-            }
-        }
-        for line in &self.setup {
-            check_line("--setup", line)?;
-        }
-        for set in &self.sets {
-            check_line("--set", set)?;
-        }
-        Ok(())
-    }
 
     /// The `#SBATCH` options of both jobs (after the job name and CPUs),
     /// unquoted: the partition, time, account, QOS, memory and
@@ -336,47 +254,7 @@ pub struct ArrayPlan {
     pub base: String,
 }
 
-/// Single-quote `text` for a POSIX shell.
-pub fn sh_quote(text: &str) -> String {
-    format!("'{}'", text.replace('\'', r"'\''"))
-}
-
-/// Quote one argument of an `#SBATCH` line as sbatch reads it (not a
-/// shell): in double quotes, with `\\` and `"` escaped by a backslash, so
-/// spaces, `#` and quotes stay in the argument.
-pub fn sbatch_quote(text: &str) -> String {
-    format!("\"{}\"", text.replace('\\', "\\\\").replace('"', "\\\""))
-}
-
-/// An `#SBATCH` option line: the option's name bare when it is plain
-/// (`--gres`, `-C`), then its value quoted — after `=` (`--gres=gpu:1`) or
-/// as a separate argument (`-C x`); anything else is quoted whole.
-fn sbatch_line(option: &str) -> String {
-    let plain = |name: &str| {
-        name.starts_with('-')
-            && name
-                .bytes()
-                .all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_')
-    };
-    if let Some((name, value)) = option.split_once('=').filter(|(n, _)| plain(n)) {
-        return format!("#SBATCH {name}={}", sbatch_quote(value));
-    }
-    if let Some((name, value)) = option.split_once(' ').filter(|(n, _)| plain(n)) {
-        return format!("#SBATCH {name} {}", sbatch_quote(value.trim_start()));
-    }
-    if plain(option) {
-        return format!("#SBATCH {option}");
-    }
-    format!("#SBATCH {}", sbatch_quote(option))
-}
-
-/// A directory for sbatch's `--output`, whose `%` starts a pattern (`%a`
-/// is the task): a literal `%` is written `%%`.
-fn sbatch_file_name(path: &Path) -> String {
-    path_str(path).replace('%', "%%")
-}
-
-fn path_str(p: &Path) -> String {
+pub(super) fn path_str(p: &Path) -> String {
     p.display().to_string()
 }
 
@@ -391,7 +269,7 @@ impl ArrayPlan {
         self.dir.join(self.shard_name(&index.to_string()))
     }
 
-    fn shard_name(&self, index: &str) -> String {
+    pub(super) fn shard_name(&self, index: &str) -> String {
         names::shard_session(&self.base, index, self.shards)
     }
 
@@ -413,201 +291,5 @@ impl ArrayPlan {
     /// The SLURM job logs' directory.
     pub fn log_dir(&self) -> PathBuf {
         self.script_dir().join("logs")
-    }
-
-    /// The `#SBATCH` lines, `set -euo pipefail`, the `--setup` lines and
-    /// the variables both scripts use. The study in the comment cannot end
-    /// the comment: it holds no newline ([`check_line`]).
-    fn header(&self, job: &str, log: &str, extra: &[String]) -> String {
-        let mut lines = vec![
-            "#!/bin/bash".to_string(),
-            format!(
-                "# Written by `wingbeat slurm` for study {}; submit with `sbatch --parsable`.",
-                self.study
-            ),
-            format!("#SBATCH --job-name=wingbeat-{job}"),
-        ];
-        lines.extend(extra.iter().cloned());
-        lines.push(format!("#SBATCH --cpus-per-task={}", self.cpus_per_task));
-        lines.push(format!(
-            "#SBATCH --output={}",
-            sbatch_quote(&format!("{}/{log}", sbatch_file_name(&self.log_dir())))
-        ));
-        lines.extend(self.options.iter().map(|o| sbatch_line(o)));
-        lines.push("set -euo pipefail".into());
-        if !self.setup.is_empty() {
-            lines.push("# --setup: the environment wingbeat runs in".into());
-            lines.extend(self.setup.iter().cloned());
-        }
-        lines.push(format!("WINGBEAT={}", sh_quote(&path_str(&self.exe))));
-        lines.push(format!("STUDY={}", sh_quote(&self.study)));
-        lines.push(format!(
-            "THREADS=\"${{SLURM_CPUS_PER_TASK:-{}}}\"",
-            self.cpus_per_task
-        ));
-        lines.join("\n") + "\n"
-    }
-
-    /// The job-array script: task `I` runs shard `I/N` into its session, or
-    /// resumes that session when it exists (a requeued task).
-    pub fn array_script(&self) -> String {
-        let sets: String = self
-            .sets
-            .iter()
-            .map(|s| format!(" --set {}", sh_quote(s)))
-            .collect();
-        // DIR/BASE-shard, the task id, ofN: quoted apart so only the id expands.
-        let marker = "\u{0}";
-        let name = self.shard_name(marker);
-        let (before, after) = name
-            .split_once(marker)
-            .expect("the shard name holds the index");
-        let session = format!(
-            "{}\"${{SLURM_ARRAY_TASK_ID}}\"{}",
-            sh_quote(&format!("{}/{before}", path_str(&self.dir))),
-            sh_quote(after)
-        );
-        let array = format!("#SBATCH --array=0-{}", self.shards - 1);
-        self.header("shards", "shard-%a.out", &[array])
-            + &format!(
-                "SESSION={session}\n\
-                 if [ -f \"$SESSION/manifest.json\" ]; then\n  \
-                 exec \"$WINGBEAT\" run \"$STUDY\" --resume --session \"$SESSION\" --threads \"$THREADS\"\n\
-                 fi\n\
-                 exec \"$WINGBEAT\" run \"$STUDY\"{sets} --shard \"${{SLURM_ARRAY_TASK_ID}}/{n}\" \
-                 --session \"$SESSION\" --threads \"$THREADS\"\n",
-                n = self.shards
-            )
-    }
-
-    /// The merge script: merges every shard session into the merged session
-    /// (or resumes the merged session when it exists).
-    pub fn merge_script(&self) -> String {
-        let shards: String = (0..self.shards)
-            .map(|i| format!(" {}", sh_quote(&path_str(&self.shard_session(i)))))
-            .collect();
-        let out = sh_quote(&path_str(&self.merged_session()));
-        self.header("merge", "merge.out", &[])
-            + &format!(
-                "OUT={out}\n\
-                 if [ -f \"$OUT/manifest.json\" ]; then\n  \
-                 exec \"$WINGBEAT\" run \"$STUDY\" --resume --session \"$OUT\" --threads \"$THREADS\"\n\
-                 fi\n\
-                 exec \"$WINGBEAT\" merge \"$OUT\"{shards} --threads \"$THREADS\"\n"
-            )
-    }
-
-    /// Writes both scripts (and creates the log directory).
-    pub fn write_scripts(&self) -> Result<()> {
-        let logs = self.log_dir();
-        std::fs::create_dir_all(&logs)
-            .map_err(|e| JobError::System(format!("cannot create {}: {e}", logs.display())))?;
-        for (path, text) in [
-            (self.array_script_path(), self.array_script()),
-            (self.merge_script_path(), self.merge_script()),
-        ] {
-            write_atomic(&path, text.as_bytes())?;
-        }
-        Ok(())
-    }
-
-    /// Submits the array, then the merge after it: their job ids.
-    pub fn submit(&self) -> Result<(String, String)> {
-        let array = sbatch(&[self.array_script_path().display().to_string()])?;
-        let merge = sbatch(&[
-            format!("--dependency=afterok:{array}"),
-            self.merge_script_path().display().to_string(),
-        ])?;
-        Ok((array, merge))
-    }
-
-    /// The shell commands that submit both jobs, the merge after the array.
-    pub fn submit_commands(&self) -> Vec<String> {
-        vec![
-            format!(
-                "ARRAY=$(sbatch --parsable {})",
-                sh_quote(&path_str(&self.array_script_path()))
-            ),
-            format!(
-                "sbatch --parsable --dependency=afterok:${{ARRAY%%;*}} {}",
-                sh_quote(&path_str(&self.merge_script_path()))
-            ),
-        ]
-    }
-}
-
-/// Runs `sbatch --parsable ARGS…` and returns the job id it prints
-/// (`ID` or `ID;CLUSTER`).
-fn sbatch(args: &[String]) -> Result<String> {
-    let out = Command::new("sbatch")
-        .arg("--parsable")
-        .args(args)
-        .output()
-        .map_err(|e| {
-            JobError::System(format!(
-                "cannot run sbatch ({e}); is SLURM installed and on the PATH?"
-            ))
-        })?;
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    if !out.status.success() {
-        return Err(JobError::System(format!(
-            "sbatch {} failed: {}",
-            args.join(" "),
-            String::from_utf8_lossy(&out.stderr).trim()
-        )));
-    }
-    parse_job_id(&stdout)
-        .ok_or_else(|| JobError::System(format!("sbatch printed no job id: {:?}", stdout.trim())))
-}
-
-/// The job id in `sbatch --parsable` output: `ID` or `ID;CLUSTER`.
-pub fn parse_job_id(stdout: &str) -> Option<String> {
-    let id = stdout.trim().split(';').next()?.trim();
-    (!id.is_empty() && id.bytes().all(|b| b.is_ascii_digit())).then(|| id.to_string())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn time_limits() {
-        for ok in ["02:00:00", "0:05:00", "1-12:00:00", "100:00:00"] {
-            assert!(check_time(ok).is_ok(), "{ok}");
-        }
-        for bad in [
-            "2:00",
-            "01:60:00",
-            "01:00:5",
-            "x",
-            "1-2-03:00:00",
-            "",
-            "01:00:00:00",
-        ] {
-            let e = check_time(bad).unwrap_err().to_string();
-            assert!(e.contains("--time") && e.contains("HH:MM:SS"), "{e}");
-        }
-    }
-
-    #[test]
-    fn job_ids_from_parsable_output() {
-        assert_eq!(parse_job_id("1234\n").as_deref(), Some("1234"));
-        assert_eq!(parse_job_id("1234;cluster\n").as_deref(), Some("1234"));
-        assert_eq!(parse_job_id("Submitted batch job 1"), None);
-    }
-
-    #[test]
-    fn sbatch_option_lines_keep_each_value_one_argument() {
-        assert_eq!(sbatch_line("--gres=gpu:1"), "#SBATCH --gres=\"gpu:1\"");
-        assert_eq!(sbatch_line("-C x y"), "#SBATCH -C \"x y\"");
-        assert_eq!(sbatch_line("--exclusive"), "#SBATCH --exclusive");
-        assert_eq!(sbatch_line("--a\"b"), "#SBATCH \"--a\\\"b\"");
-        assert_eq!(sbatch_quote(r"a\b"), r#""a\\b""#);
-    }
-
-    #[test]
-    fn quoting_survives_single_quotes() {
-        assert_eq!(sh_quote("a b"), "'a b'");
-        assert_eq!(sh_quote("it's"), r"'it'\''s'");
     }
 }
