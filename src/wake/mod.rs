@@ -24,9 +24,9 @@
 //! ([`field`], eq 77).
 //!
 //! Above `model`, below `study` (see `docs/architecture.md`): it owns the
-//! wake settings, the march ([`simulate`], in `simulate.rs`), the vortex
-//! elements and the field reconstruction; it knows nothing of studies or
-//! sessions.
+//! wake settings, the march ([`simulate`], in `simulate.rs` and
+//! `simulate/`), the vortex elements and the field reconstruction; it knows
+//! nothing of studies or sessions.
 //!
 //! Axes: body axes (freestream axes, shoulder at the origin; x0 forward, y0
 //! towards the left wing, z0 up); the air streams past at `−V∞ x̂0`. The
