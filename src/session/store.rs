@@ -1,12 +1,10 @@
 //! The [`Session`] handle: creating, opening and updating one session
-//! directory.
+//! directory. Its ids are made and listed in `session/store/ids.rs`, its
+//! locks (the manifest's and the worker's) are `session/store/locks.rs`.
 
-use std::collections::hash_map::RandomState;
-use std::fs::{self, File, OpenOptions};
-use std::hash::{BuildHasher, Hash, Hasher};
+use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::SystemTime;
 
 use super::error::{Result, SessionError};
@@ -14,11 +12,17 @@ use super::liveness::{effective_status, hostname, job_process_alive, process_sta
 use super::manifest::{
     Manifest, Override, ShardInfo, Status, MANIFEST_SCHEMA_VERSION, PROGRAM_VERSION,
 };
-use super::names::{
-    CHECKPOINTS_DIR, LOCK_FILE, MANIFEST_FILE, PROGRESS_FILE, WORKER_LOCK_FILE, WORKER_LOG_FILE,
-};
+use super::names::{CHECKPOINTS_DIR, MANIFEST_FILE, PROGRESS_FILE, WORKER_LOG_FILE};
 use super::progress::{Progress, ProgressWriter};
 use super::time::{compact_stamp, format_rfc3339, now_rfc3339};
+
+mod ids;
+mod locks;
+
+pub use ids::fresh_session_id;
+pub(crate) use ids::session_ids;
+use ids::{random_u16, slug};
+pub use locks::WorkerLock;
 
 const MAX_CREATE_ATTEMPTS: u32 = 64;
 const NOT_FOUND_CANDIDATES: usize = 10;
@@ -59,19 +63,6 @@ impl NewSession {
 pub struct Session {
     dir: PathBuf,
     id: String,
-}
-
-/// Held while the manifest is read-modified-written (`flock` on `.lock`).
-struct ManifestLock {
-    _file: File,
-}
-
-/// Held by the one process that runs a session's job, for the job's whole
-/// life (`flock` on `.worker.lock`, released when dropped or when the
-/// process dies). See [`Session::lock_worker`].
-#[derive(Debug)]
-pub struct WorkerLock {
-    _file: File,
 }
 
 impl Session {
@@ -367,167 +358,11 @@ impl Session {
         drop(lock);
         fs::remove_dir_all(&trash).map_err(|e| SessionError::io("remove", &trash, e))
     }
-
-    /// Takes the session's worker lock without waiting: the caller is now
-    /// the one process running the session's job until the lock is dropped.
-    /// Refused with [`SessionError::Busy`] (naming the holder's pid) when
-    /// another process holds it, and with [`SessionError::NoLocks`] on a
-    /// file system without file locks.
-    pub fn lock_worker(&self) -> Result<WorkerLock> {
-        use std::io::{Seek, Write};
-        let (path, mut file) = self.open_lock_file(WORKER_LOCK_FILE)?;
-        if let Err(e) = flock(&file, libc::LOCK_EX | libc::LOCK_NB) {
-            return Err(match e.raw_os_error() {
-                Some(libc::EWOULDBLOCK) => SessionError::Busy {
-                    path: self.dir.clone(),
-                    holder: holder_pid(&mut file),
-                },
-                Some(libc::ENOLCK | libc::EOPNOTSUPP | libc::ENOSYS) => {
-                    SessionError::NoLocks { path, error: e }
-                }
-                _ => SessionError::io("lock", &path, e),
-            });
-        }
-        // Who holds it, for a refused worker's message (best effort).
-        let _ = file.set_len(0);
-        let _ = file.rewind();
-        let _ = write!(file, "{}", std::process::id());
-        Ok(WorkerLock { _file: file })
-    }
-
-    fn lock(&self) -> Result<ManifestLock> {
-        let (path, file) = self.open_lock_file(LOCK_FILE)?;
-        flock(&file, libc::LOCK_EX).map_err(|e| SessionError::io("lock", &path, e))?;
-        Ok(ManifestLock { _file: file })
-    }
-
-    /// The lock file `name` of this session, opened (created if missing).
-    fn open_lock_file(&self, name: &str) -> Result<(PathBuf, File)> {
-        let path = self.dir.join(name);
-        let file = OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .read(true)
-            .write(true)
-            .open(&path)
-            .map_err(|e| SessionError::io("open lock file", &path, e))?;
-        Ok((path, file))
-    }
-}
-
-/// The pid the worker lock's holder wrote into `file`. The holder writes it
-/// right after taking the lock, so a worker refused in between finds the
-/// file empty (or just truncated): it reads again for up to 200 ms before
-/// giving up (regression: `two_resumes_started_together_both_ran` saw a
-/// refusal without the holder's pid).
-fn holder_pid(file: &mut File) -> Option<u32> {
-    use std::io::{Read, Seek};
-    const WAIT: std::time::Duration = std::time::Duration::from_millis(200);
-    let start = std::time::Instant::now();
-    loop {
-        let mut text = String::new();
-        let read = file.rewind().and_then(|()| file.read_to_string(&mut text));
-        if let Ok(pid) = text.trim().parse() {
-            return Some(pid);
-        }
-        if read.is_err() || start.elapsed() >= WAIT {
-            return None;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-}
-
-/// `flock(2)` with `operation` on `file`, retried when a signal interrupts it.
-fn flock(file: &File, operation: libc::c_int) -> io::Result<()> {
-    use std::os::fd::AsRawFd;
-    loop {
-        // SAFETY: the descriptor is valid while `file` lives.
-        if unsafe { libc::flock(file.as_raw_fd(), operation) } == 0 {
-            return Ok(());
-        }
-        let e = io::Error::last_os_error();
-        if e.kind() != io::ErrorKind::Interrupted {
-            return Err(e);
-        }
-    }
-}
-
-/// Names of the session directories under `root`, newest first (ids begin
-/// with their creation time). Hidden entries are skipped; a missing root
-/// has no sessions.
-pub(crate) fn session_ids(root: &Path) -> Result<Vec<String>> {
-    let entries = match fs::read_dir(root) {
-        Ok(e) => e,
-        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(Vec::new()),
-        Err(e) => return Err(SessionError::io("list", root, e)),
-    };
-    let mut ids = Vec::new();
-    for entry in entries {
-        let entry = entry.map_err(|e| SessionError::io("list", root, e))?;
-        let Ok(name) = entry.file_name().into_string() else {
-            continue;
-        };
-        if !name.starts_with('.') && entry.path().is_dir() {
-            ids.push(name);
-        }
-    }
-    ids.sort_by(|a, b| b.cmp(a));
-    Ok(ids)
-}
-
-/// A new session id for `study`, `YYYYMMDD-HHMMSS-<study>-<hex4>`, for
-/// callers that name a group of session directories themselves (the SLURM
-/// shards of one study). Not reserved: the directory may still clash.
-pub fn fresh_session_id(study: &str) -> String {
-    format!(
-        "{}-{}-{:04x}",
-        compact_stamp(SystemTime::now()),
-        slug(study),
-        random_u16()
-    )
-}
-
-/// Lowercase ASCII slug of a study name for use in ids.
-fn slug(study: &str) -> String {
-    let mut out = String::new();
-    for c in study.chars() {
-        if c.is_ascii_alphanumeric() {
-            out.push(c.to_ascii_lowercase());
-        } else if !out.is_empty() && !out.ends_with('-') {
-            out.push('-');
-        }
-        if out.len() >= 32 {
-            break;
-        }
-    }
-    let out = out.trim_end_matches('-');
-    if out.is_empty() {
-        "session".to_owned()
-    } else {
-        out.to_owned()
-    }
-}
-
-fn random_u16() -> u16 {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let mut h = RandomState::new().build_hasher();
-    COUNTER.fetch_add(1, Ordering::Relaxed).hash(&mut h);
-    std::process::id().hash(&mut h);
-    SystemTime::now().hash(&mut h);
-    h.finish() as u16
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn slugs() {
-        assert_eq!(slug("Cruise Flight (v2)"), "cruise-flight-v2");
-        assert_eq!(slug("  --  "), "session");
-        assert_eq!(slug("a".repeat(100).as_str()).len(), 32);
-        assert_eq!(slug("über/take-off"), "ber-take-off");
-    }
 
     #[test]
     fn existing_directory_is_never_overwritten() {
