@@ -17,13 +17,11 @@
 //! session (`histories-ID.json`); nothing here evaluates the model, and a
 //! session without stored histories says so (`wingbeat export` replays
 //! them).
+//!
+//! This file holds what the dialog offers and its state; drawing it is
+//! `tui/screens/export/draw.rs`.
 
 use std::path::{Path, PathBuf};
-
-use ratatui::layout::Rect;
-use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Borders, Clear, Paragraph, Wrap};
-use ratatui::Frame;
 
 use crate::export::figure::Plot;
 use crate::export::figure_png::DEFAULT_DPI;
@@ -33,10 +31,10 @@ use crate::export::request::{default_name, exports_of};
 use crate::export::{self, plot, Format, PictureOptions, What};
 use crate::session::{self, names, Session};
 use crate::study::results::StudyResults;
-use crate::tui::fmt::truncate;
 use crate::tui::keys::Action;
 use crate::tui::overlay::{MessageKind, Reply};
-use crate::tui::theme::Theme;
+
+mod draw;
 
 /// What the dialog writes: an export, or a figure (as `wingbeat plot`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -392,98 +390,6 @@ impl ExportDialog {
         }
         Ok(path)
     }
-
-    /// Draws the dialog centred in `area`.
-    pub fn render(&self, frame: &mut Frame, area: Rect, theme: &Theme) {
-        let w = area.width.saturating_sub(4).min(76);
-        let h = 8.min(area.height);
-        let r = Rect {
-            x: area.x + (area.width - w) / 2,
-            y: area.y + (area.height - h) / 2,
-            width: w,
-            height: h,
-        };
-        frame.render_widget(Clear, r);
-        let block = Block::default()
-            .borders(Borders::ALL)
-            .title(format!(" Export · {} ", truncate(&self.session_id, 40)))
-            .border_style(theme.accent());
-        let vw = w.saturating_sub(16) as usize;
-        let choice = |i: usize, names: &[&str], sel: usize| -> Vec<Span<'static>> {
-            let mut spans = Vec::new();
-            for (k, n) in names.iter().enumerate() {
-                let style = if k == sel {
-                    if self.field == i {
-                        theme.selected()
-                    } else {
-                        theme.header()
-                    }
-                } else {
-                    theme.dim()
-                };
-                spans.push(Span::styled(format!(" {n} "), style));
-            }
-            spans
-        };
-        let row = |i: usize, label: &str, mut value: Vec<Span<'static>>| {
-            let marker = if self.field == i { "▸ " } else { "  " };
-            let mut spans = vec![
-                Span::styled(marker.to_string(), theme.key()),
-                Span::styled(format!("{label:<10}"), theme.dim()),
-            ];
-            spans.append(&mut value);
-            Line::from(spans)
-        };
-        let text_value = |i: usize, v: &str| {
-            let cursor = if self.field == i { "▏" } else { "" };
-            let shown = tail(v, vw.saturating_sub(1));
-            vec![Span::raw(format!("{shown}{cursor}"))]
-        };
-        let needs_solution = self.needs_solution();
-        let item_labels: Vec<String> = self.items.iter().map(|i| i.label()).collect();
-        let item_names: Vec<&str> = item_labels.iter().map(String::as_str).collect();
-        let (names, selected) = window(&item_names, self.what, vw);
-        let format_names: Vec<String> = self.item().formats().iter().map(|f| f.label()).collect();
-        let format_names: Vec<&str> = format_names.iter().map(String::as_str).collect();
-        let format = choice(1, &format_names, self.format);
-        let solution_label = if self.item().of_wake() {
-            "case"
-        } else {
-            "solution"
-        };
-        let mut lines = vec![
-            row(0, "what", choice(0, &names, selected)),
-            row(1, "format", format),
-            row(
-                2,
-                solution_label,
-                if needs_solution && self.solution.trim().is_empty() && self.item().of_wake() {
-                    let mut value = text_value(2, "");
-                    value.push(Span::styled("(case 0)", theme.dim()));
-                    value
-                } else if needs_solution {
-                    text_value(2, &self.solution)
-                } else {
-                    vec![Span::styled("(every solution)", theme.dim())]
-                },
-            ),
-            row(3, "path", text_value(3, &self.path)),
-            Line::raw(""),
-        ];
-        match &self.error {
-            Some(e) => lines.push(Line::styled(format!("✗ {e}"), theme.error())),
-            None => lines.push(Line::styled(
-                "←→ choose · type to edit · Enter writes · Esc closes",
-                theme.dim(),
-            )),
-        }
-        frame.render_widget(
-            Paragraph::new(lines)
-                .block(block)
-                .wrap(Wrap { trim: false }),
-            r,
-        );
-    }
 }
 
 /// The session's results, if they can be read.
@@ -492,50 +398,4 @@ fn read_results(dir: &Path) -> Option<StudyResults> {
         .ok()?
         .read_result(names::RESULTS)
         .ok()
-}
-
-/// The choices that fit in `width` columns (each drawn ` NAME `), a
-/// window around `selected` with `…` for those left out; and the selected
-/// one's index in it.
-fn window<'a>(names: &[&'a str], selected: usize, width: usize) -> (Vec<&'a str>, usize) {
-    let cost = |n: &str| n.chars().count() + 2;
-    let (mut start, mut end) = (selected, selected + 1);
-    let mut used = cost(names[selected]) + 2 * cost("…");
-    while start > 0 || end < names.len() {
-        let grew = if end < names.len() && used + cost(names[end]) <= width {
-            used += cost(names[end]);
-            end += 1;
-            true
-        } else if start > 0 && used + cost(names[start - 1]) <= width {
-            used += cost(names[start - 1]);
-            start -= 1;
-            true
-        } else {
-            false
-        };
-        if !grew {
-            break;
-        }
-    }
-    let mut shown = Vec::new();
-    if start > 0 {
-        shown.push("…");
-    }
-    shown.extend(&names[start..end]);
-    if end < names.len() {
-        shown.push("…");
-    }
-    (shown, selected - start + usize::from(start > 0))
-}
-
-/// The last `n` characters of `s` (paths are most telling at their end).
-fn tail(s: &str, n: usize) -> String {
-    let count = s.chars().count();
-    if count <= n {
-        s.to_string()
-    } else {
-        let mut out = String::from("…");
-        out.extend(s.chars().skip(count - n + 1));
-        out
-    }
 }
