@@ -4,7 +4,7 @@ use clap::Args;
 use clap_complete::ArgValueCompleter;
 use schemars::JsonSchema;
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use super::error::{CliError, CliResult};
 use super::output::{check_user_output, compact, fixed, print_document, write_user_output};
@@ -12,7 +12,7 @@ use crate::export::history::{self, Layout};
 use crate::model::geometry::{PathFrame, WingGeometry};
 use crate::model::named::UnknownName;
 use crate::model::{
-    EvalOptions, Evaluation, FlightCondition, Kinematics, RangeError, Resolution, Variant,
+    Bird, EvalOptions, Evaluation, FlightCondition, Kinematics, RangeError, Resolution, Variant,
     WingModel,
 };
 use crate::preset;
@@ -116,6 +116,32 @@ impl EvalArgs {
         }
         Ok(())
     }
+
+    /// The wingbeat, the flight condition and the resolution given, each
+    /// checked (the resolution first, then the wingbeat, then the condition).
+    fn wingbeat(&self) -> CliResult<(Kinematics, FlightCondition, Resolution)> {
+        let kinematics = Kinematics {
+            frequency_hz: self.frequency,
+            elevation_deg: self.elevation,
+            pronation_deg: self.pronation,
+            stroke_plane_deg: self.stroke_plane,
+            extension: self.extension,
+            downstroke_ratio: self.downstroke_ratio,
+        };
+        let condition = FlightCondition {
+            speed_ms: self.speed,
+            acceleration_ms2: self.acceleration,
+            descent_deg: self.descent,
+        };
+        let resolution = Resolution {
+            elements: self.elements,
+            timesteps: self.timesteps,
+        };
+        resolution.validate().map_err(bad_flag)?;
+        kinematics.validate().map_err(bad_flag)?;
+        condition.validate().map_err(bad_flag)?;
+        Ok((kinematics, condition, resolution))
+    }
 }
 
 /// The command-line flag for a model input name, for error messages.
@@ -155,26 +181,7 @@ pub fn run(args: &EvalArgs) -> CliResult {
         .model
         .parse()
         .map_err(|e: UnknownName| CliError::BadInput(format!("--model: {e}")))?;
-    let kinematics = Kinematics {
-        frequency_hz: args.frequency,
-        elevation_deg: args.elevation,
-        pronation_deg: args.pronation,
-        stroke_plane_deg: args.stroke_plane,
-        extension: args.extension,
-        downstroke_ratio: args.downstroke_ratio,
-    };
-    let condition = FlightCondition {
-        speed_ms: args.speed,
-        acceleration_ms2: args.acceleration,
-        descent_deg: args.descent,
-    };
-    let resolution = Resolution {
-        elements: args.elements,
-        timesteps: args.timesteps,
-    };
-    resolution.validate().map_err(bad_flag)?;
-    kinematics.validate().map_err(bad_flag)?;
-    condition.validate().map_err(bad_flag)?;
+    let (kinematics, condition, resolution) = args.wingbeat()?;
     let model = WingModel::new(&bird, resolution)
         .map_err(|e| CliError::BadInput(format!("bird `{}`: {e}", args.bird)))?;
     let options = EvalOptions {
@@ -186,26 +193,10 @@ pub fn run(args: &EvalArgs) -> CliResult {
         .evaluate(&kinematics, &condition, &options)
         .map_err(bad_flag)?;
     if let Some(path) = &args.history {
-        let histories = eval
-            .histories
-            .as_ref()
-            .ok_or_else(|| CliError::Failure("the model returned no time histories".into()))?;
-        let csv = match args.layout {
-            Layout::Wide => history::to_csv(histories, history::HistoryColumns::All),
-            Layout::Long => history::to_csv_long(histories),
-        }
-        .map_err(|e| CliError::Failure(e.to_string()))?;
-        write_user_output(path, &csv, args.force)?;
-        wrote("time histories", path);
+        write_histories(args, path, &eval)?;
     }
     if let Some(path) = &args.paths {
-        let geometry = WingGeometry::new(&bird, resolution)
-            .map_err(|e| CliError::BadInput(format!("bird `{}`: {e}", args.bird)))?;
-        let samples = geometry.paths(&kinematics, resolution.timesteps, PathFrame::Body);
-        let csv = crate::export::wingbeat::paths_csv(&samples)
-            .map_err(|e| CliError::Failure(e.to_string()))?;
-        write_user_output(path, &csv, args.force)?;
-        wrote("tip and wrist paths", path);
+        write_paths(args, path, &bird, &kinematics, resolution)?;
     }
     if args.json {
         let record = eval_record(
@@ -237,8 +228,43 @@ pub fn run(args: &EvalArgs) -> CliResult {
     }
 }
 
+/// `--history`: the time histories of `eval` as CSV in `args.layout`, to `path`.
+fn write_histories(args: &EvalArgs, path: &Path, eval: &Evaluation) -> CliResult {
+    let histories = eval
+        .histories
+        .as_ref()
+        .ok_or_else(|| CliError::Failure("the model returned no time histories".into()))?;
+    let csv = match args.layout {
+        Layout::Wide => history::to_csv(histories, history::HistoryColumns::All),
+        Layout::Long => history::to_csv_long(histories),
+    }
+    .map_err(|e| CliError::Failure(e.to_string()))?;
+    write_user_output(path, &csv, args.force)?;
+    wrote("time histories", path);
+    Ok(())
+}
+
+/// `--paths`: the wingtip and wrist paths of `bird` flying `kinematics`
+/// (body axes, `resolution.timesteps` instants) as CSV, to `path`.
+fn write_paths(
+    args: &EvalArgs,
+    path: &Path,
+    bird: &Bird,
+    kinematics: &Kinematics,
+    resolution: Resolution,
+) -> CliResult {
+    let geometry = WingGeometry::new(bird, resolution)
+        .map_err(|e| CliError::BadInput(format!("bird `{}`: {e}", args.bird)))?;
+    let samples = geometry.paths(kinematics, resolution.timesteps, PathFrame::Body);
+    let csv = crate::export::wingbeat::paths_csv(&samples)
+        .map_err(|e| CliError::Failure(e.to_string()))?;
+    write_user_output(path, &csv, args.force)?;
+    wrote("tip and wrist paths", path);
+    Ok(())
+}
+
 /// Says on stderr which file got `what` (nothing for standard output).
-fn wrote(what: &str, path: &std::path::Path) {
+fn wrote(what: &str, path: &Path) {
     if path.as_os_str() != "-" {
         note!("wrote {what} to {}", path.display());
     }
