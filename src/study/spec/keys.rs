@@ -326,50 +326,62 @@ impl StudySpec {
                 })
             }
             _ if self.search.set(key, value)? => {}
-            _ => {
-                if let Some(&(_, lo, hi)) = BIRD_KEYS.iter().find(|(k, _, _)| *k == key) {
-                    let x = number_in(key, value, lo, hi)?;
-                    self.bird_overrides.retain(|(k, _)| k != key);
-                    self.bird_overrides.push((key.to_string(), x));
-                    return Ok(());
-                }
-                if let Some(axis_key) = key.strip_prefix("axes.") {
-                    let values: Vec<String> = value
-                        .split(',')
-                        .map(|v| v.trim().to_string())
-                        .filter(|v| !v.is_empty())
-                        .collect();
-                    if values.is_empty() {
-                        return Err(invalid(key, value, "give V1,V2,…"));
-                    }
-                    // Every value must apply on its own.
-                    for v in &values {
-                        let mut probe = self.clone();
-                        probe.set(axis_key, v)?;
-                    }
-                    match self.axes.iter_mut().find(|a| a.key == axis_key) {
-                        Some(a) => a.values = values,
-                        None => self.axes.push(Axis {
-                            key: axis_key.to_string(),
-                            values,
-                        }),
-                    }
-                    return Ok(());
-                }
-                if let Some(name) = key.strip_prefix("bounds.") {
-                    let v = by_name(key, name)?;
-                    let (lower, upper) = bounds(key, value)?;
-                    self.variables.free(v, lower, upper);
-                } else if let Some(name) = key.strip_prefix("fixed.") {
-                    let v = by_name(key, name)?;
-                    self.variables.fix(v, number(key, value)?);
-                } else {
-                    return Err(unknown_key(key));
-                }
-                self.variables
-                    .validate()
-                    .map_err(|source| SetError::field(key, value, source))?;
-            }
+            _ => self.set_open_key(key, value)?,
+        }
+        Ok(())
+    }
+
+    /// A `--set` of a key no fixed name matches: a bird parameter (a
+    /// study-level bird override), a sweep axis (`axes.KEY`), a free
+    /// variable's bounds (`bounds.VAR`) or a fixed variable (`fixed.VAR`).
+    fn set_open_key(&mut self, key: &str, value: &str) -> Result<(), SetError> {
+        if let Some(&(_, lo, hi)) = BIRD_KEYS.iter().find(|(k, _, _)| *k == key) {
+            let x = number_in(key, value, lo, hi)?;
+            self.bird_overrides.retain(|(k, _)| k != key);
+            self.bird_overrides.push((key.to_string(), x));
+            return Ok(());
+        }
+        if let Some(axis_key) = key.strip_prefix("axes.") {
+            return self.set_axis(key, axis_key, value);
+        }
+        if let Some(name) = key.strip_prefix("bounds.") {
+            let v = by_name(key, name)?;
+            let (lower, upper) = bounds(key, value)?;
+            self.variables.free(v, lower, upper);
+        } else if let Some(name) = key.strip_prefix("fixed.") {
+            let v = by_name(key, name)?;
+            self.variables.fix(v, number(key, value)?);
+        } else {
+            return Err(unknown_key(key));
+        }
+        self.variables
+            .validate()
+            .map_err(|source| SetError::field(key, value, source))?;
+        Ok(())
+    }
+
+    /// `axes.KEY=V1,V2,…` (`key`, with `axis_key` the `KEY`): the sweep axis
+    /// over `KEY`, replacing one already there.
+    fn set_axis(&mut self, key: &str, axis_key: &str, value: &str) -> Result<(), SetError> {
+        let values: Vec<String> = value
+            .split(',')
+            .map(|v| v.trim().to_string())
+            .filter(|v| !v.is_empty())
+            .collect();
+        if values.is_empty() {
+            return Err(invalid(key, value, "give V1,V2,…"));
+        }
+        // Every value must apply on its own.
+        for v in &values {
+            let mut probe = self.clone();
+            probe.set(axis_key, v)?;
+        }
+        match self.axes.iter_mut().find(|a| a.key == axis_key) {
+            Some(a) => a.values = values,
+            None => self.axes.push(Axis {
+                key: axis_key.to_string(),
+                values,
+            }),
         }
         Ok(())
     }
