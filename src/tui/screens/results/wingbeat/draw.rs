@@ -17,7 +17,7 @@ use ratatui::widgets::{Block, Borders, Paragraph, Wrap};
 use ratatui::Frame;
 
 use super::{Loaded, Picture, WingLayout, WingbeatState, FRAMES, POSTURES};
-use crate::model::geometry::{mirror, Point, Stroke};
+use crate::model::geometry::{mirror, Point, Posture, Stroke};
 use crate::tui::canvas::{equal_bounds, Projection};
 use crate::tui::fmt::truncate;
 use crate::tui::screens::results::ResultsScreen;
@@ -262,66 +262,20 @@ fn canvas(
     let block = panel(title, theme);
     let inner = block.inner(area);
     let (xb, yb) = bounds(extent, view, inner);
-    // Data units per Braille dot (two dots per cell width).
-    let dot = (xb[1] - xb[0]) / (2.0 * f64::from(inner.width.max(1)));
-    let c = colours(theme);
     let sides: &[fn(Point) -> Point] = if view != Projection::Side {
         &[|q| q, mirror]
     } else {
         &[|q| q]
     };
-    let style_of = |s: Stroke| match s {
-        Stroke::Upstroke => (false, c.up),
-        _ => (true, c.down),
-    };
-    let paint = |ctx: &mut Context| {
-        // Faint numbered postures.
-        for n in 0..POSTURES {
-            let f = &p.frames[n * FRAMES / POSTURES];
-            let (solid, color) = style_of(f.stroke);
-            for side in sides {
-                let outline: Vec<(f64, f64)> = f
-                    .outline()
-                    .into_iter()
-                    .map(|q| project(view, side(q)))
-                    .collect();
-                stroke_line(ctx, &outline, solid, dot, color);
-            }
-        }
-        ctx.layer();
-        // Tip and wrist paths, split where the half-stroke changes.
-        for side in sides {
-            for (pick, wrist) in [(0usize, false), (1, true)] {
-                let at = |i: usize| {
-                    let s = &p.paths[i % p.paths.len()];
-                    project(view, side(if pick == 0 { s.tip } else { s.wrist }))
-                };
-                let n = p.paths.len();
-                let last = if p.flapping && !w.still_air { n } else { n - 1 };
-                for i in 0..last {
-                    let (solid, color) = style_of(p.paths[i].stroke);
-                    let color = if wrist { c.wrist } else { color };
-                    stroke_line(ctx, &[at(i), at(i + 1)], solid, dot, color);
-                }
-            }
-        }
-        ctx.layer();
-        // The current posture, and the numbers of the faint ones.
-        let now = &p.frames[w.frame % p.frames.len()];
-        for side in sides {
-            let outline: Vec<(f64, f64)> = now
-                .outline()
-                .into_iter()
-                .map(|q| project(view, side(q)))
-                .collect();
-            stroke_line(ctx, &outline, true, dot, c.now);
-        }
-        for n in 0..POSTURES {
-            let (x, y) = project(view, p.frames[n * FRAMES / POSTURES].pose.tip);
-            ctx.print(x, y, Span::styled((n + 1).to_string(), theme.dim()));
-        }
-        let (x, y) = project(view, now.pose.tip);
-        ctx.print(x, y, Span::styled("●", theme.key()));
+    let painting = Painting {
+        w,
+        p,
+        view,
+        sides,
+        // Data units per Braille dot (two dots per cell width).
+        dot: (xb[1] - xb[0]) / (2.0 * f64::from(inner.width.max(1))),
+        c: colours(theme),
+        theme,
     };
     frame.render_widget(
         Canvas::default()
@@ -329,9 +283,100 @@ fn canvas(
             .marker(Marker::Braille)
             .x_bounds(xb)
             .y_bounds(yb)
-            .paint(paint),
+            .paint(|ctx| painting.paint(ctx)),
         area,
     );
+}
+
+/// What one canvas paints: picture `p` of `w` in `view`, on every one of
+/// `sides` (both wings, or the left one alone in the side view), `dot`
+/// data units a Braille dot.
+struct Painting<'a> {
+    w: &'a WingbeatState,
+    p: &'a Picture,
+    view: Projection,
+    sides: &'a [fn(Point) -> Point],
+    dot: f64,
+    c: Colours,
+    theme: &'a Theme,
+}
+
+impl Painting<'_> {
+    /// The faint postures, then a layer above the paths, then a layer above
+    /// the current posture and the numbers.
+    fn paint(&self, ctx: &mut Context) {
+        self.faint_postures(ctx);
+        ctx.layer();
+        self.paths(ctx);
+        ctx.layer();
+        self.current_posture(ctx);
+    }
+
+    /// Lines for the downstroke, dots for the upstroke, and their colours.
+    fn style_of(&self, s: Stroke) -> (bool, Color) {
+        match s {
+            Stroke::Upstroke => (false, self.c.up),
+            _ => (true, self.c.down),
+        }
+    }
+
+    /// The outline of `posture` on every side.
+    fn outline(&self, ctx: &mut Context, posture: &Posture, solid: bool, color: Color) {
+        for side in self.sides {
+            let outline: Vec<(f64, f64)> = posture
+                .outline()
+                .into_iter()
+                .map(|q| project(self.view, side(q)))
+                .collect();
+            stroke_line(ctx, &outline, solid, self.dot, color);
+        }
+    }
+
+    /// Faint numbered postures.
+    fn faint_postures(&self, ctx: &mut Context) {
+        for n in 0..POSTURES {
+            let f = &self.p.frames[n * FRAMES / POSTURES];
+            let (solid, color) = self.style_of(f.stroke);
+            self.outline(ctx, f, solid, color);
+        }
+    }
+
+    /// Tip and wrist paths, split where the half-stroke changes.
+    fn paths(&self, ctx: &mut Context) {
+        let (p, view) = (self.p, self.view);
+        for side in self.sides {
+            for (pick, wrist) in [(0usize, false), (1, true)] {
+                let at = |i: usize| {
+                    let s = &p.paths[i % p.paths.len()];
+                    project(view, side(if pick == 0 { s.tip } else { s.wrist }))
+                };
+                let n = p.paths.len();
+                let last = if p.flapping && !self.w.still_air {
+                    n
+                } else {
+                    n - 1
+                };
+                for i in 0..last {
+                    let (solid, color) = self.style_of(p.paths[i].stroke);
+                    let color = if wrist { self.c.wrist } else { color };
+                    stroke_line(ctx, &[at(i), at(i + 1)], solid, self.dot, color);
+                }
+            }
+        }
+    }
+
+    /// The current posture, and the numbers of the faint ones.
+    fn current_posture(&self, ctx: &mut Context) {
+        let (p, view, theme) = (self.p, self.view, self.theme);
+        let now = &p.frames[self.w.frame % p.frames.len()];
+        self.outline(ctx, now, true, self.c.now);
+        for n in 0..POSTURES {
+            let (x, y) = project(view, p.frames[n * FRAMES / POSTURES].pose.tip);
+            ctx.print(x, y, Span::styled((n + 1).to_string(), theme.dim()));
+        }
+        let (x, y) = project(view, now.pose.tip);
+        ctx.print(x, y, Span::styled("●", theme.key()));
+    }
 }
 
 #[cfg(test)]
