@@ -282,13 +282,7 @@ fn parse_with_files(
             ),
         ));
     }
-    let speeds = match &f.speeds {
-        SpeedsField::Text(t) if t == "free" => Speeds::Free,
-        SpeedsField::Text(t) => {
-            Speeds::List(sweep("speeds", t).map_err(|e| PresetError::setting(origin, "", e))?)
-        }
-        SpeedsField::List(l) => Speeds::List(l.clone()),
-    };
+    let speeds = speeds_of(&f.speeds, origin)?;
     let variables = variables(&f, &speeds, origin)?;
     let mut spec = StudySpec {
         name: f.name,
@@ -337,19 +331,37 @@ fn parse_with_files(
             .map_err(|e| PresetError::setting(origin, "[bird_parameters]: ", e))?;
     }
     for axis in &f.axes {
-        let values: Vec<String> = axis
-            .values
-            .iter()
-            .map(|v| match v {
-                toml::Value::String(s) => s.clone(),
-                other => other.to_string(),
-            })
-            .collect();
-        spec.set(&format!("axes.{}", axis.key), &values.join(","))
-            .map_err(|e| PresetError::setting(origin, &format!("[[axes]] {}: ", axis.key), e))?;
+        set_axis(&mut spec, axis, origin)?;
     }
     check(&spec, origin)?;
     Ok((spec, f.validation))
+}
+
+/// The file's `speeds`: `"free"`, a sweep in text (`START:STOP:STEP` or
+/// `V1,V2,…`) or a list of numbers.
+fn speeds_of(field: &SpeedsField, origin: &str) -> Result<Speeds, PresetError> {
+    Ok(match field {
+        SpeedsField::Text(t) if t == "free" => Speeds::Free,
+        SpeedsField::Text(t) => {
+            Speeds::List(sweep("speeds", t).map_err(|e| PresetError::setting(origin, "", e))?)
+        }
+        SpeedsField::List(l) => Speeds::List(l.clone()),
+    })
+}
+
+/// One `[[axes]]` table, set as `axes.KEY=V1,V2,…` (the study's own check
+/// of every value).
+fn set_axis(spec: &mut StudySpec, axis: &AxisTable, origin: &str) -> Result<(), PresetError> {
+    let values: Vec<String> = axis
+        .values
+        .iter()
+        .map(|v| match v {
+            toml::Value::String(s) => s.clone(),
+            other => other.to_string(),
+        })
+        .collect();
+    spec.set(&format!("axes.{}", axis.key), &values.join(","))
+        .map_err(|e| PresetError::setting(origin, &format!("[[axes]] {}: ", axis.key), e))
 }
 
 /// `[bounds]` and `[fixed]`: every variable in one of them (the speed may be
