@@ -135,7 +135,8 @@ impl WingModel {
     /// This model with the momentum iteration `momentum` (the default is
     /// [`MomentumMethod::Broyden`]; [`MomentumMethod::Newton`] starts from
     /// the exact `∂F̄1/∂v` of the first pass, fewer passes but not yet
-    /// cheaper, docs/performance.md). Both converge to the same fixed point
+    /// cheaper, docs/performance-evidence.md, "The momentum iteration").
+    /// Both converge to the same fixed point
     /// within the tolerance. With [`Kernel::Reference`] the iteration is
     /// always Broyden's from `−I` (only the fast kernel computes `∂F̄1/∂v`).
     pub fn with_momentum(mut self, momentum: MomentumMethod) -> WingModel {
