@@ -250,6 +250,45 @@ fn screened_warm_starts_find_the_same_solutions_as_final_resolution_warm_starts(
 /// start stopped 5e-7 below the kink, where its forward stencil straddled it
 /// (docs/performance.md). Unconverged exact-derivative end points now get
 /// a central-difference second opinion.
+/// `search.warm_starts=new-minima` skips the final-resolution runs of warm
+/// starts whose screen joined a minimum the point's refinement started
+/// from; the rest run as screened runs them, and the search and the
+/// refinement are the same. So it runs fewer final-resolution warm starts,
+/// and no point's global minimum is lower than screened's: a skipped run
+/// can only have ended lower in its minimum's flat valley
+/// (docs/performance-evidence.md, "The warm starts").
+#[test]
+fn new_minima_warm_starts_skip_some_and_never_lower_a_global_minimum() {
+    let sets = &["speeds=4,12", "axes.acceleration_ms2=-4.905,0,4.905"];
+    let screened = run("acceleration", sets, &["search.warm_starts=screened"], 2);
+    let new_minima = run("acceleration", sets, &["search.warm_starts=new-minima"], 2);
+    let final_runs = |r: &StudyResults| {
+        r.points
+            .iter()
+            .flat_map(|p| p.solutions.iter().chain(&p.rejected))
+            .filter(|s| s.stage == "final")
+            .count()
+    };
+    assert!(
+        final_runs(&new_minima) < final_runs(&screened),
+        "no warm start was skipped: the test no longer tests it"
+    );
+    for (n, s) in new_minima.points.iter().zip(&screened.points) {
+        let (Some(n_global), Some(s_global)) = (&n.global, &s.global) else {
+            assert_eq!(n.global.is_some(), s.global.is_some(), "point {}", n.index);
+            continue;
+        };
+        assert!(
+            n_global.cost >= s_global.cost,
+            "point {} {:?}: new-minima {} below screened {}",
+            n.index,
+            n.condition.axes,
+            n_global.cost,
+            s_global.cost
+        );
+    }
+}
+
 #[test]
 fn exact_search_left_the_downstroke_ratio_kink_minimum_without_a_solution() {
     let sets = &["speeds=12", "bounds.downstroke_ratio=0.3:0.7"];

@@ -94,11 +94,23 @@ pub enum WarmStarts {
     /// Every warm start refined at the final resolution, the method before
     /// issue 16's acceleration work.
     Final,
+    /// As [`WarmStarts::Screened`], and a warm start whose screen converged
+    /// onto a search-resolution minimum the point's own refinement started
+    /// from (within the dedupe tolerance) does not run again at the final
+    /// resolution, since it would refine a minimum the point has. Opt-in:
+    /// such runs can end lower in the minimum's flat valley, so the
+    /// reported minima move (docs/performance-evidence.md, "The warm
+    /// starts").
+    NewMinima,
 }
 
 impl WarmStarts {
     /// Every method, for help texts.
-    pub const ALL: [WarmStarts; 2] = [WarmStarts::Screened, WarmStarts::Final];
+    pub const ALL: [WarmStarts; 3] = [
+        WarmStarts::Screened,
+        WarmStarts::Final,
+        WarmStarts::NewMinima,
+    ];
 
     /// Every warm start at the final resolution, the method before.
     pub fn previous() -> Self {
@@ -110,6 +122,7 @@ impl WarmStarts {
         match self {
             WarmStarts::Screened => "screened",
             WarmStarts::Final => "final",
+            WarmStarts::NewMinima => "new-minima",
         }
     }
 }

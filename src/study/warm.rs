@@ -25,7 +25,12 @@
 //!   resolution converge at the final one, and runs that go to a minimum
 //!   the point has reach it lower in its flat valley (1e-5 of the power).
 //!
-//! Either way a point's final-resolution warm starts are a subset of the
+//! * [`WarmStarts::NewMinima`], opt-in: as screened, and a warm start
+//!   whose screen converged onto a search-resolution minimum the point's
+//!   own refinement started from and converged does not run again at the
+//!   final resolution.
+//!
+//! Each way a point's final-resolution warm starts are a subset of the
 //! previous method's, each with the same outcome, and every unit's runs are
 //! deterministic, so results are the same for any `--threads`, sharding or
 //! resume.
@@ -66,14 +71,19 @@ fn point_warm_starts(
     if starts.is_empty() {
         return Ok(Vec::new());
     }
-    let starts = match plan.point.spec.search.warm_starts {
+    let method = plan.point.spec.search.warm_starts;
+    let starts = match method {
         WarmStarts::Final => starts,
-        WarmStarts::Screened => {
+        WarmStarts::Screened | WarmStarts::NewMinima => {
             let screen = refiner.screen(plan, warm_search_key(me), starts.clone())?;
+            let known = |s: &RunOutcome| {
+                method == WarmStarts::NewMinima
+                    && joins_a_refined_minimum(s, &refined[me], refiner.dedupe_tolerance())
+            };
             starts
                 .into_iter()
                 .zip(&screen)
-                .filter(|(_, s)| !ended_qp_failed(s))
+                .filter(|(_, s)| !ended_qp_failed(s) && !known(s))
                 .map(|(start, _)| start)
                 .collect()
         }
@@ -111,6 +121,17 @@ fn seeds(
     starts
 }
 
+/// Whether a screen converged within `tol` (every scaled variable) of a
+/// search-resolution minimum the point's refinement started from and
+/// converged, so that its run at the final resolution would refine a
+/// minimum the point has ([`WarmStarts::NewMinima`]).
+fn joins_a_refined_minimum(screen: &RunOutcome, refined: &[RunOutcome], tol: f64) -> bool {
+    screen.converged
+        && refined
+            .iter()
+            .any(|r| r.converged && max_distance(&r.x0, &screen.x) <= tol)
+}
+
 /// Whether the run ended because a QP subproblem failed (its `stop` is the
 /// `Debug` form of [`crate::optimise::StopReason`]).
 fn ended_qp_failed(run: &RunOutcome) -> bool {
@@ -125,4 +146,74 @@ fn is_donor(q: &PointSpec, p: &PointSpec) -> bool {
     let same_speed_elsewhere = q.group != p.group && q.speed == p.speed;
     (same_group_neighbour || same_speed_elsewhere)
         && q.variables.free_variables() == p.variables.free_variables()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn outcome(x0: &[f64], x: &[f64], converged: bool) -> RunOutcome {
+        RunOutcome {
+            start: 0,
+            x0: x0.to_vec(),
+            x: x.to_vec(),
+            objective: 1.0,
+            constraints: vec![0.0],
+            converged,
+            iterations: 10,
+            evaluations: 100,
+            stop: if converged {
+                "Converged"
+            } else {
+                "StepTooSmall"
+            }
+            .into(),
+            kkt_residual: 1e-3,
+            gradients: 0,
+            joined: None,
+        }
+    }
+
+    /// A screen joins a refined minimum when it converged within the
+    /// tolerance of where a converged refinement *started* (the search
+    /// resolution's minimum), not of where that refinement ended.
+    #[test]
+    fn a_screen_joins_a_minimum_only_at_a_converged_refinements_start() {
+        let tol = 2e-3;
+        let search_minimum = [0.40, 0.60];
+        let refined_minimum = [0.45, 0.58];
+        let refined = [outcome(&search_minimum, &refined_minimum, true)];
+        let at = |x: &[f64], converged| outcome(&[0.1, 0.1], x, converged);
+
+        assert!(joins_a_refined_minimum(
+            &at(&[0.401, 0.599], true),
+            &refined,
+            tol
+        ));
+        // Where the refinement ended is the final resolution's minimum, not
+        // the one a screen at the search resolution reaches.
+        assert!(!joins_a_refined_minimum(
+            &at(&refined_minimum, true),
+            &refined,
+            tol
+        ));
+        // Unconverged screens and unconverged refinements join nothing.
+        assert!(!joins_a_refined_minimum(
+            &at(&search_minimum, false),
+            &refined,
+            tol
+        ));
+        let failed = [outcome(&search_minimum, &refined_minimum, false)];
+        assert!(!joins_a_refined_minimum(
+            &at(&search_minimum, true),
+            &failed,
+            tol
+        ));
+        // Farther than the tolerance in one variable is another minimum.
+        assert!(!joins_a_refined_minimum(
+            &at(&[0.40, 0.603], true),
+            &refined,
+            tol
+        ));
+    }
 }
