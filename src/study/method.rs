@@ -99,8 +99,8 @@ pub enum WarmStarts {
     /// from (within the dedupe tolerance) does not run again at the final
     /// resolution, since it would refine a minimum the point has. Opt-in:
     /// such runs can end lower in the minimum's flat valley, so the
-    /// reported minima move (docs/performance-evidence.md, "The warm
-    /// starts").
+    /// reported minima move (docs/performance-evidence.md, "Warm starts
+    /// that only find a minimum the point has").
     NewMinima,
 }
 

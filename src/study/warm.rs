@@ -28,7 +28,9 @@
 //! * [`WarmStarts::NewMinima`], opt-in: as screened, and a warm start
 //!   whose screen converged onto a search-resolution minimum the point's
 //!   own refinement started from and converged does not run again at the
-//!   final resolution.
+//!   final resolution (docs/performance-evidence.md, "Warm starts that
+//!   only find a minimum the point has": acceleration with the fast search
+//!   1.57× faster, global powers up to 8.1e-5 higher).
 //!
 //! Each way a point's final-resolution warm starts are a subset of the
 //! previous method's, each with the same outcome, and every unit's runs are
