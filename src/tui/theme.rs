@@ -3,6 +3,7 @@
 //! colour is dropped and bold / reverse video carry the emphasis instead.
 
 use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::Line;
 
 use crate::session::Status;
 
@@ -110,6 +111,20 @@ impl Theme {
         self.fg(Color::Magenta)
     }
 
+    /// A refusal or failure as the dialogs show it: `✗ message`, in the
+    /// error style.
+    pub fn error_line(&self, message: impl std::fmt::Display) -> Line<'static> {
+        Line::styled(format!("✗ {message}"), self.error())
+    }
+
+    /// A dialog's last line: its error if it has one, else its key hint.
+    pub fn error_or_hint(&self, error: Option<&str>, hint: &'static str) -> Line<'static> {
+        match error {
+            Some(e) => self.error_line(e),
+            None => Line::styled(hint, self.dim()),
+        }
+    }
+
     /// Style of a job status.
     pub fn status(&self, s: Status) -> Style {
         match s {
@@ -118,5 +133,23 @@ impl Theme {
             Status::Failed | Status::Interrupted => self.error(),
             Status::Cancelled => self.dim(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A dialog shows its error in place of its key hint, never both.
+    #[test]
+    fn error_or_hint_shows_the_error_in_place_of_the_hint() {
+        let theme = Theme::colored();
+        let hint = "Enter saves · Esc cancels";
+        let shown = theme.error_or_hint(Some("name is empty"), hint);
+        assert_eq!(shown.to_string(), "✗ name is empty");
+        assert_eq!(shown.style, theme.error());
+        let shown = theme.error_or_hint(None, hint);
+        assert_eq!(shown.to_string(), hint);
+        assert_eq!(shown.style, theme.dim());
     }
 }

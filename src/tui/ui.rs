@@ -269,13 +269,10 @@ fn rename(input: &str, error: &Option<String>, frame: &mut Frame, area: Rect, th
         ]),
         Line::raw(""),
     ];
-    match error {
-        Some(e) => lines.push(Line::styled(format!("✗ {e}"), theme.error())),
-        None => lines.push(Line::styled(
-            "Enter saves · Esc cancels (the id and directory stay the same)",
-            theme.dim(),
-        )),
-    }
+    lines.push(theme.error_or_hint(
+        error.as_deref(),
+        "Enter saves · Esc cancels (the id and directory stay the same)",
+    ));
     frame.render_widget(
         Paragraph::new(lines)
             .block(

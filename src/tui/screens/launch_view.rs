@@ -159,11 +159,11 @@ fn foot_lines(form: &LaunchForm, theme: &Theme) -> Vec<Line<'static>> {
     let current = &form.fields[form.selected];
     let mut lines = vec![Line::styled(current.help.clone(), theme.dim())];
     if let Some(e) = &current.error {
-        lines.push(Line::styled(format!("✗ {e}"), theme.error()));
+        lines.push(theme.error_line(e));
     } else if let Some(e) = &form.launch_error {
-        lines.push(Line::styled(format!("✗ launch failed: {e}"), theme.error()));
+        lines.push(theme.error_line(format_args!("launch failed: {e}")));
     } else if let Some(e) = &form.form_error {
-        lines.push(Line::styled(format!("✗ {e}"), theme.error()));
+        lines.push(theme.error_line(e));
     }
     lines
 }

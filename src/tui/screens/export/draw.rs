@@ -35,13 +35,10 @@ impl ExportDialog {
             value_width: w.saturating_sub(16) as usize,
         };
         let mut lines = fields.lines();
-        match &self.error {
-            Some(e) => lines.push(Line::styled(format!("✗ {e}"), theme.error())),
-            None => lines.push(Line::styled(
-                "←→ choose · type to edit · Enter writes · Esc closes",
-                theme.dim(),
-            )),
-        }
+        lines.push(theme.error_or_hint(
+            self.error.as_deref(),
+            "←→ choose · type to edit · Enter writes · Esc closes",
+        ));
         frame.render_widget(
             Paragraph::new(lines)
                 .block(block)
