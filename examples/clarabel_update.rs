@@ -144,15 +144,9 @@ fn main() {
         .map(|a| a.parse().expect("COUNT: a whole number"))
         .unwrap_or(20_000);
     let first = qp(0);
-    let mut solver = DefaultSolver::new(
-        &first.p,
-        &first.q,
-        &first.a,
-        &first.b,
-        &cones(),
-        settings(),
-    )
-    .expect("set up");
+    let mut solver =
+        DefaultSolver::new(&first.p, &first.q, &first.a, &first.b, &cones(), settings())
+            .expect("set up");
     let batch = 1000;
     let (mut fresh_s, mut updated_s) = (0.0, 0.0);
     let (mut identical, mut largest) = (0, 0.0_f64);
@@ -165,7 +159,11 @@ fn main() {
         let b = updated(&mut solver, range);
         updated_s += t.elapsed().as_secs_f64();
         for (x, y) in a.iter().zip(&b) {
-            let d = x.iter().zip(y).map(|(u, v)| (u - v).abs()).fold(0.0, f64::max);
+            let d = x
+                .iter()
+                .zip(y)
+                .map(|(u, v)| (u - v).abs())
+                .fold(0.0, f64::max);
             identical += usize::from(d == 0.0);
             largest = largest.max(d);
         }
