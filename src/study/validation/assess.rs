@@ -2,6 +2,11 @@
 //! minimum at the observed speed, Pennycuick's 1996 law), the statistics of
 //! the ratios over the continuously flapping birds, the minimum-power
 //! speeds, and the checked statements (docs/validation.md).
+//!
+//! This file holds the comparison's outline and its rows; its parts are the
+//! ratio statistics (`study/validation/assess/stats.rs`), the checked
+//! statements (`study/validation/assess/statements.rs`) and the results
+//! document's table and headline (`study/validation/assess/table.rs`).
 
 use serde::Serialize;
 use serde_json::{json, Value};
@@ -9,22 +14,17 @@ use serde_json::{json, Value};
 use super::{minimum_power_part, Observation, ValidationData};
 use crate::model::{Bird, Variable};
 use crate::study::flight::{Setting, VariableSet};
-use crate::study::results::{PointResult, Solution, Table};
+use crate::study::results::{PointResult, Solution};
+
+mod statements;
+mod stats;
+mod table;
+
+use statements::{frequency_statements, power_statements, speed_statements};
+pub use stats::{ratio_stats, RatioStats};
 
 /// The flight style that is like for like with the model's steady level flight.
 pub const LIKE_FOR_LIKE: &str = "continuous-flapping";
-
-/// A median ratio within this band counts as "to within 20 %".
-const WITHIN: (f64, f64) = (0.8, 1.25);
-
-/// Mass exponent of the ratio below which it "does not trend with mass"
-/// (a factor 10^0.05·1.5 ≈ 1.19 over the 30-fold mass range of the data).
-const NO_TREND: f64 = 0.05;
-
-/// Flight muscle efficiencies of starlings in a wind tunnel, 0.13–0.23
-/// (Ward et al. 2001, J. Exp. Biol. 204:3311, abstract): the band an
-/// apparent efficiency `P_mech,model / P_met` is held against.
-const MUSCLE_EFFICIENCY: (f64, f64) = (0.13, 0.23);
 
 /// Pennycuick's 1996 wingbeat frequency (Hz), J. Exp. Biol. 199:1613,
 /// abstract: `f = m^3/8 g^1/2 b^−23/24 S^−1/3 ρ^−3/8`, SI units, no fitted
@@ -86,21 +86,6 @@ pub struct ValidationRow {
     pub source: String,
 }
 
-/// Statistics of predicted/measured frequency ratios.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RatioStats {
-    /// Number of ratios.
-    pub n: usize,
-    /// Median ratio.
-    pub median: f64,
-    /// Smallest and largest ratio.
-    pub range: [f64; 2],
-    /// Geometric standard deviation `exp(sd(ln r))`.
-    pub geometric_sd: f64,
-    /// `b` of `ratio ∝ m^b` (least squares on logs), with at least three masses.
-    pub mass_exponent: Option<f64>,
-}
-
 /// The whole comparison: the rows, the statistics, the minimum-power
 /// speeds, the checked statements and what is missing.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -121,50 +106,6 @@ pub struct Assessment {
     pub missing: Vec<String>,
     /// Where the data were read.
     pub data: Value,
-}
-
-fn median(sorted: &[f64]) -> f64 {
-    let n = sorted.len();
-    if n % 2 == 1 {
-        sorted[n / 2]
-    } else {
-        0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
-    }
-}
-
-/// Least-squares slope of `y` on `x`.
-fn slope(xy: &[(f64, f64)]) -> Option<f64> {
-    let n = xy.len() as f64;
-    let (mx, my) = xy
-        .iter()
-        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / n, b + y / n));
-    let sxx: f64 = xy.iter().map(|(x, _)| (x - mx).powi(2)).sum();
-    let sxy: f64 = xy.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
-    (xy.len() >= 3 && sxx > 0.0).then(|| sxy / sxx)
-}
-
-/// The statistics of `(ratio, mass)` pairs, if any.
-pub fn ratio_stats(pairs: &[(f64, Option<f64>)]) -> Option<RatioStats> {
-    if pairs.is_empty() {
-        return None;
-    }
-    let mut r: Vec<f64> = pairs.iter().map(|p| p.0).collect();
-    r.sort_by(f64::total_cmp);
-    let logs: Vec<f64> = r.iter().map(|x| x.ln()).collect();
-    let n = logs.len() as f64;
-    let mean = logs.iter().sum::<f64>() / n;
-    let var = logs.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
-    let by_mass: Vec<(f64, f64)> = pairs
-        .iter()
-        .filter_map(|(ratio, m)| Some(((*m)?.ln(), ratio.ln())))
-        .collect();
-    Some(RatioStats {
-        n: r.len(),
-        median: median(&r),
-        range: [r[0], r[r.len() - 1]],
-        geometric_sd: var.sqrt().exp(),
-        mass_exponent: slope(&by_mass),
-    })
 }
 
 /// The free variables a solution holds at (within 0.1 % of) a bound.
@@ -285,64 +226,6 @@ pub fn assess(
     }
 }
 
-fn statement(claim: String, result: String, holds: bool) -> Value {
-    json!({ "claim": claim, "result": result, "holds": holds })
-}
-
-fn stats_text(s: &RatioStats) -> String {
-    format!(
-        "median {:.2} over {} birds (range {:.2}–{:.2}, geometric SD {:.2})",
-        s.median, s.n, s.range[0], s.range[1], s.geometric_sd
-    )
-}
-
-/// The frequency statements over the continuously flapping birds.
-fn frequency_statements(model: Option<&RatioStats>, law: Option<&RatioStats>) -> Vec<Value> {
-    let Some(m) = model else {
-        return Vec::new();
-    };
-    let within = |r: f64| (WITHIN.0..=WITHIN.1).contains(&r);
-    let mut out = vec![
-        statement(
-            "§5.2.6, §5.3.2: the thesis model's power-optimal wingbeats use frequencies above those measured (continuously flapping birds at their measured speed)".into(),
-            format!("f_model/f_measured: {}", stats_text(m)),
-            m.median > 1.0,
-        ),
-        statement(
-            "the thesis model predicts the measured frequency to within 20 % (median f_model/f_measured in 0.8–1.25)".into(),
-            format!("median {:.2}", m.median),
-            within(m.median),
-        ),
-    ];
-    if let Some(p) = law {
-        out.push(statement(
-            "Pennycuick's 1996 law predicts the measured frequency to within 20 % (median f_law/f_measured in 0.8–1.25)".into(),
-            format!("f_law/f_measured: {}", stats_text(p)),
-            within(p.median),
-        ));
-        out.push(statement(
-            "the thesis model's ratios scatter no more than the law's (geometric SD)".into(),
-            format!(
-                "geometric SD {:.3} (model) against {:.3} (law)",
-                m.geometric_sd, p.geometric_sd
-            ),
-            m.geometric_sd <= p.geometric_sd,
-        ));
-    }
-    if let Some(b) = m.mass_exponent {
-        let law_b = law.and_then(|p| p.mass_exponent);
-        out.push(statement(
-            format!("the thesis model's error does not trend with body mass (f_model/f_measured ∝ m^b with |b| ≤ {NO_TREND})"),
-            format!(
-                "b = {b:.3} (the law's: {})",
-                law_b.map_or("—".into(), |x| format!("{x:.3}"))
-            ),
-            b.abs() <= NO_TREND,
-        ));
-    }
-    out
-}
-
 /// Per minimum-power bird: the global minimum with speed free, the reference speeds.
 fn minimum_power(data: &ValidationData, points: &[PointResult]) -> Vec<Value> {
     data.minimum_power_birds
@@ -362,69 +245,6 @@ fn minimum_power(data: &ValidationData, points: &[PointResult]) -> Vec<Value> {
                 "solution": global.map(|g| g.id.clone()),
                 "references": references,
             })
-        })
-        .collect()
-}
-
-/// The model's V_mp against every speed-like reference of the bird.
-fn speed_statements(minimum_power: &[Value]) -> Vec<Value> {
-    let mut out = Vec::new();
-    for m in minimum_power {
-        let Some(v) = m["model_v_mp_ms"].as_f64() else {
-            continue;
-        };
-        let bird = m["bird"].as_str().unwrap_or_default();
-        for r in m["references"].as_array().into_iter().flatten() {
-            let quantity = r["quantity"].as_str().unwrap_or_default();
-            if !quantity.ends_with("_speed") {
-                continue;
-            }
-            let (lo, hi) = (
-                r["speed_low_ms"].as_f64().unwrap_or(f64::NAN),
-                r["speed_high_ms"].as_f64().unwrap_or(f64::NAN),
-            );
-            out.push(statement(
-                format!(
-                    "{bird}: the model's minimum-power speed lies within {lo}–{hi} m/s, the {} ({}; {})",
-                    quantity.replace('_', " "),
-                    r["how"].as_str().unwrap_or_default(),
-                    r["source"].as_str().unwrap_or_default()
-                ),
-                format!("model V_mp = {v:.2} m/s"),
-                (lo..=hi).contains(&v),
-            ));
-        }
-    }
-    out
-}
-
-/// Measured powers: a mechanical power within 20 %, a metabolic power
-/// giving an apparent efficiency in the starlings' band.
-fn power_statements(rows: &[ValidationRow]) -> Vec<Value> {
-    rows.iter()
-        .filter_map(|r| {
-            let ratio = r.power_ratio?;
-            let (measured, model) = (r.measured_power_w?, r.model_power_w?);
-            let metabolic = r.power_kind.as_deref() == Some("metabolic");
-            let (claim, holds) = if metabolic {
-                (
-                    format!(
-                        "{} at {} m/s: the model's mechanical power over the measured metabolic power, an apparent muscle efficiency, lies within {}–{} (Ward et al. 2001)",
-                        r.bird, r.speed_ms, MUSCLE_EFFICIENCY.0, MUSCLE_EFFICIENCY.1
-                    ),
-                    (MUSCLE_EFFICIENCY.0..=MUSCLE_EFFICIENCY.1).contains(&ratio),
-                )
-            } else {
-                (
-                    format!("{} at {} m/s: the model's power is within 20 % of the measured mechanical power", r.bird, r.speed_ms),
-                    (WITHIN.0..=WITHIN.1).contains(&ratio),
-                )
-            };
-            Some(statement(
-                claim,
-                format!("model {model:.2} W, measured {measured:.2} W: ratio {ratio:.3}"),
-                holds,
-            ))
         })
         .collect()
 }
@@ -463,62 +283,4 @@ fn missing(data: &ValidationData, rows: &[ValidationRow]) -> Vec<String> {
         }
     }
     out
-}
-
-impl Assessment {
-    /// The table of the results document (`species-validation`).
-    pub fn table(&self) -> Table {
-        let columns = [
-            "bird",
-            "flight",
-            "mass_kg",
-            "speed_ms",
-            "measured_frequency_hz",
-            "measured_frequency_sd_hz",
-            "model_frequency_hz",
-            "model_ratio",
-            "pennycuick_frequency_hz",
-            "pennycuick_ratio",
-            "measured_amplitude_deg",
-            "model_amplitude_deg",
-            "measured_power_w",
-            "power_kind",
-            "model_power_w",
-            "power_ratio",
-            "solution",
-            "at_bound",
-            "source",
-        ];
-        let rows = self
-            .rows
-            .iter()
-            .map(|r| {
-                let v = serde_json::to_value(r).unwrap_or(Value::Null);
-                columns
-                    .iter()
-                    .map(|c| match &v[*c] {
-                        Value::Array(a) => json!(a
-                            .iter()
-                            .filter_map(|x| x.as_str())
-                            .collect::<Vec<_>>()
-                            .join(" ")),
-                        other => other.clone(),
-                    })
-                    .collect()
-            })
-            .collect();
-        Table {
-            name: "species-validation".into(),
-            description: "per observation: measured against predicted wingbeat frequency (the model's power-optimal wingbeat at the measured speed, Pennycuick's 1996 law), amplitude (model 2Φ) and power".into(),
-            columns: columns.iter().map(|c| c.to_string()).collect(),
-            rows,
-        }
-    }
-
-    /// The summary's headline.
-    pub fn headline(&self) -> Value {
-        let mut v = serde_json::to_value(self).unwrap_or(Value::Null);
-        v["kind"] = json!("species-validation");
-        v
-    }
 }
