@@ -62,15 +62,14 @@ fn plan_line(form: &LaunchForm, theme: &Theme) -> Line<'static> {
         ]);
     }
     let bad = form.fields.iter().filter(|f| f.error.is_some()).count();
-    let msg = if bad > 0 {
-        format!(
-            "✗ {bad} field{} refused: nothing launches until fixed",
+    if bad > 0 {
+        theme.error_line(format_args!(
+            "{bad} field{} refused: nothing launches until fixed",
             if bad == 1 { "" } else { "s" }
-        )
+        ))
     } else {
-        "✗ the overrides do not fit together (see below): nothing launches".into()
-    };
-    Line::styled(msg, theme.error())
+        theme.error_line("the overrides do not fit together (see below): nothing launches")
+    }
 }
 
 /// Column widths of the field rows in a form `w` characters wide.
